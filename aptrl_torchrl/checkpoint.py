@@ -1,0 +1,122 @@
+"""Checkpoints of trained agents and `load_source`, which turns one into a source actor mu_psi.
+
+A checkpoint is a `torch.save`d dict holding the actor's and the twin critic's weights, the
+env's observation and action specs (shapes and bounds), the task name, the run's config and
+free-form metadata (frames, seed, eval return). Agents act on the task env's raw float32
+observation: no observation normalisation is used, so there is nothing to fold into the actor.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import torch
+from tensordict import TensorDict
+from torchrl.data import Bounded
+from torchrl.envs import EnvBase
+from torchrl.modules import ProbabilisticActor, ValueOperator
+
+from .models import make_actor, make_critic
+
+FORMAT = "aptrl-torchrl/checkpoint-v1"
+
+
+def env_signature(env: EnvBase) -> dict[str, Any]:
+    """Observation and action shapes and action bounds, as stored in a checkpoint."""
+    action_spec = env.action_spec
+    return {
+        "observation_shape": list(env.observation_spec["observation"].shape),
+        "action_shape": list(action_spec.shape),
+        "action_low": action_spec.space.low.tolist(),
+        "action_high": action_spec.space.high.tolist(),
+    }
+
+
+def save_checkpoint(
+    path: str | Path,
+    *,
+    actor: ProbabilisticActor,
+    qvalue_params: TensorDict,
+    env: EnvBase,
+    task: str,
+    hidden: list[int],
+    config: dict[str, Any] | None = None,
+    metadata: dict[str, Any] | None = None,
+) -> Path:
+    """Write a checkpoint atomically (a partial file never replaces a good one)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    payload = {
+        "format": FORMAT,
+        "task": task,
+        "hidden": list(hidden),
+        **env_signature(env),
+        "actor": actor.state_dict(),
+        "qvalue": qvalue_params.detach().flatten_keys(".").to_dict(),
+        "config": config or {},
+        "metadata": metadata or {},
+    }
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    torch.save(payload, tmp)
+    tmp.replace(path)
+    return path
+
+
+def read_checkpoint(path: str | Path) -> dict[str, Any]:
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"No checkpoint at {path}.")
+    payload = torch.load(path, map_location="cpu", weights_only=False)
+    if not isinstance(payload, dict) or payload.get("format") != FORMAT:
+        raise ValueError(f"{path} is not an aptrl-torchrl checkpoint ({FORMAT}).")
+    return payload
+
+
+def check_compatible(payload: dict[str, Any], env: EnvBase) -> None:
+    """Raise a ValueError naming both shapes when the checkpoint's specs differ from `env`'s."""
+    target = env_signature(env)
+    for key in ("observation_shape", "action_shape", "action_low", "action_high"):
+        if list(payload[key]) != list(target[key]):
+            raise ValueError(
+                f"Checkpoint of task {payload['task']!r} does not match the env: "
+                f"{key} is {payload[key]} in the checkpoint but {target[key]} in the env."
+            )
+
+
+def load_source(
+    path: str | Path, env: EnvBase | None = None
+) -> tuple[ProbabilisticActor, dict[str, Any]]:
+    """Load a checkpoint's actor as a source policy mu_psi.
+
+    Returns the actor (acting on the env's raw `observation`) and a dict with the checkpoint's
+    task, config, metadata and specs. With `env`, the specs are checked first.
+    """
+    payload = read_checkpoint(path)
+    if env is not None:
+        check_compatible(payload, env)
+    actor = build_actor(payload)
+    info = {k: v for k, v in payload.items() if k not in ("actor", "qvalue")}
+    return actor, info
+
+
+def build_actor(payload: dict[str, Any]) -> ProbabilisticActor:
+    spec = Bounded(
+        low=torch.tensor(payload["action_low"]),
+        high=torch.tensor(payload["action_high"]),
+        shape=torch.Size(payload["action_shape"]),
+    )
+    actor = make_actor(payload["observation_shape"][-1], spec, hidden=payload["hidden"])
+    actor.load_state_dict(payload["actor"])
+    return actor
+
+
+def load_qvalue_params(path: str | Path) -> TensorDict:
+    """The twin critic's stacked weights, as `SACLoss.qvalue_network_params` holds them."""
+    return TensorDict(read_checkpoint(path)["qvalue"]).unflatten_keys(".")
+
+
+def build_critic(payload: dict[str, Any]) -> ValueOperator:
+    """An (untrained) critic module of the checkpoint's architecture."""
+    obs_size, action_size = payload["observation_shape"][-1], payload["action_shape"][-1]
+    return make_critic(obs_size, action_size, payload["hidden"])

@@ -1,0 +1,72 @@
+"""Actor and twin-critic networks for SAC-style agents (paper, appendix table `table:algo_params`).
+
+The paper uses 4 hidden layers of 200 units for every network; both builders take the widths
+as a tuple so that the usual 256x2 SAC is one argument away.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from tensordict.nn import NormalParamExtractor, TensorDictModule
+from torch import nn
+from torchrl.data import TensorSpec
+from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
+
+PAPER_HIDDEN = (200, 200, 200, 200)
+OBS_KEY = "observation"
+
+
+def make_actor(
+    observation_size: int,
+    action_spec: TensorSpec,
+    hidden: Sequence[int] = PAPER_HIDDEN,
+    in_key: str = OBS_KEY,
+) -> ProbabilisticActor:
+    """A TanhNormal Gaussian policy pi(a|s) squashed into the action spec's box."""
+    action_size = action_spec.shape[-1]
+    net = nn.Sequential(
+        MLP(
+            in_features=observation_size,
+            out_features=2 * action_size,
+            num_cells=list(hidden),
+            activation_class=nn.ReLU,
+        ),
+        NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
+    )
+    module = TensorDictModule(net, in_keys=[in_key], out_keys=["loc", "scale"])
+    return ProbabilisticActor(
+        module,
+        in_keys=["loc", "scale"],
+        spec=action_spec,
+        distribution_class=TanhNormal,
+        distribution_kwargs={
+            "low": action_spec.space.low,
+            "high": action_spec.space.high,
+            "tanh_loc": False,
+        },
+        return_log_prob=False,
+        default_interaction_type="random",
+    )
+
+
+def make_critic(
+    observation_size: int,
+    action_size: int,
+    hidden: Sequence[int] = PAPER_HIDDEN,
+    in_key: str = OBS_KEY,
+) -> ValueOperator:
+    """One Q(s, a) network; `SACLoss` clones it into the twin critic."""
+    net = MLP(
+        in_features=observation_size + action_size,
+        out_features=1,
+        num_cells=list(hidden),
+        activation_class=nn.ReLU,
+    )
+    return ValueOperator(net, in_keys=[in_key, "action"])
+
+
+def actor_network_widths(actor: ProbabilisticActor) -> list[int]:
+    """The layer widths [in, h1, ..., out] of an actor built by `make_actor`."""
+    linears = [m for m in actor.modules() if isinstance(m, nn.Linear)]
+    return [linears[0].in_features] + [m.out_features for m in linears]

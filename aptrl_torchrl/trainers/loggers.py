@@ -1,0 +1,72 @@
+"""Loggers for training runs: torchrl's `CSVLogger` always, torchrl's `WandbLogger` on request."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from torchrl.record.loggers import CSVLogger, Logger, WandbLogger
+
+
+class FanOutLogger(Logger):
+    """Forwards every call to several torchrl loggers (e.g. CSV and W&B)."""
+
+    def __init__(self, loggers: Sequence[Logger]) -> None:
+        self.loggers = list(loggers)
+        super().__init__(exp_name=self.loggers[0].exp_name, log_dir=self.loggers[0].log_dir)
+
+    def _create_experiment(self) -> list[Any]:
+        return [logger.experiment for logger in self.loggers]
+
+    def log_scalar(self, name: str, value: float, step: int | None = None) -> None:
+        for logger in self.loggers:
+            logger.log_scalar(name, value, step=step)
+
+    def log_video(self, name: str, video: Any, step: int | None = None, **kwargs) -> None:
+        for logger in self.loggers:
+            logger.log_video(name, video, step=step, **kwargs)
+
+    def log_hparams(self, cfg: Any) -> None:
+        for logger in self.loggers:
+            logger.log_hparams(cfg)
+
+    def log_histogram(self, name: str, data: Sequence, **kwargs) -> None:
+        for logger in self.loggers:
+            logger.log_histogram(name, data, **kwargs)
+
+    def close(self, timeout: float | None = None) -> None:
+        for logger in self.loggers:
+            close = getattr(logger.experiment, "finish", None)
+            if close is not None:
+                close()
+
+    def __repr__(self) -> str:
+        return f"FanOutLogger({self.loggers})"
+
+
+def make_logger(
+    run_dir: Path,
+    exp_name: str,
+    config: dict[str, Any],
+    wandb_mode: str = "offline",
+    wandb_project: str = "aptrl-torchrl",
+) -> FanOutLogger:
+    """CSV logs under `run_dir/logs`; W&B in `wandb_mode` ("offline", "online" or "disabled")."""
+    if wandb_mode not in ("offline", "online", "disabled"):
+        raise ValueError(f"wandb_mode must be offline, online or disabled, got {wandb_mode!r}.")
+    loggers: list[Logger] = [CSVLogger(exp_name="logs", log_dir=str(run_dir))]
+    if wandb_mode != "disabled":
+        loggers.append(
+            WandbLogger(
+                exp_name=exp_name,
+                offline=wandb_mode == "offline",
+                save_dir=str(run_dir),
+                project=wandb_project,
+                config=config,
+                log_env_packages=False,
+            )
+        )
+    logger = FanOutLogger(loggers)
+    logger.log_hparams(config)
+    return logger

@@ -1,0 +1,198 @@
+"""One off-policy training run on a task, shared by `trainers/sac.py` and `trainers/apt.py`.
+
+`run_training` builds the env, collector, replay buffer, `torchrl.trainers.Trainer` and its
+hooks around a given SAC-family loss, trains, and leaves a run folder holding `config.yaml`,
+`metrics.csv` (frames, updates, eval returns), CSV/W&B logs and `checkpoint.pt`. An interrupted
+run (Ctrl-C) still writes its checkpoint and summary.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import torch
+from omegaconf import DictConfig, OmegaConf
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.envs import EnvBase
+from torchrl.modules import ProbabilisticActor
+from torchrl.objectives import SACLoss, SoftUpdate
+from torchrl.trainers import Trainer
+
+from ..checkpoint import save_checkpoint
+from ..models import make_actor, make_critic
+from ..tasks import make_env
+from .hooks import EvaluationHook, MetricsTable, ReplayBufferHook, ScalarTracker
+from .loggers import make_logger
+
+
+def sac_loss_kwargs(cfg: DictConfig, env: EnvBase) -> dict[str, Any]:
+    """`SACLoss` constructor options from a `loss` config section."""
+    return {
+        "num_qvalue_nets": 2,
+        "loss_function": cfg.loss_function,
+        "alpha_init": cfg.alpha_init,
+        "fixed_alpha": cfg.fixed_alpha,
+        "action_spec": env.action_spec,
+        "delay_qvalue": True,
+    }
+
+
+def make_actor_critic(env: EnvBase, hidden: list[int]):
+    obs_size = env.observation_spec["observation"].shape[-1]
+    actor = make_actor(obs_size, env.action_spec, hidden)
+    critic = make_critic(obs_size, env.action_spec.shape[-1], hidden)
+    return actor, critic
+
+
+def make_optimizer(loss: SACLoss, lr: float, alpha_lr: float) -> torch.optim.Optimizer:
+    """One Adam over all trainable loss parameters; the temperature gets its own rate."""
+    alpha = [p for n, p in loss.named_parameters() if n == "log_alpha"]
+    rest = [p for n, p in loss.named_parameters() if n != "log_alpha"]
+    groups = [{"params": rest, "lr": lr}]
+    if alpha:
+        groups.append({"params": alpha, "lr": alpha_lr})
+    return torch.optim.Adam(groups)
+
+
+@dataclass
+class RunResult:
+    run_dir: Path
+    rows: list[dict[str, float]]
+    summary: dict[str, Any] = field(default_factory=dict)
+    interrupted: bool = False
+
+
+def run_training(
+    cfg: DictConfig,
+    run_dir: Path,
+    build_loss: Callable[[EnvBase], tuple[SACLoss, ProbabilisticActor]],
+    algorithm: str,
+    tracked_scalars: tuple[str, ...] = (),
+    configure_trainer: Callable[[Trainer, EvaluationHook], None] | None = None,
+) -> RunResult:
+    """Train `build_loss(env)`'s loss on `cfg.task`; return the eval rows and a summary."""
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(cfg.seed)
+    torch.set_num_threads(cfg.threads)
+    config = OmegaConf.to_container(cfg, resolve=True)
+    OmegaConf.save(cfg, run_dir / "config.yaml", resolve=True)
+
+    env = make_env(cfg.task, seed=cfg.seed)
+    eval_env = make_env(cfg.task, seed=cfg.eval.seed)
+    loss, actor = build_loss(env)
+    loss.make_value_estimator(gamma=cfg.loss.gamma)
+    updater = SoftUpdate(loss, tau=cfg.loss.tau)
+    optimizer = make_optimizer(loss, cfg.optim.lr, cfg.optim.alpha_lr)
+
+    collector = Collector(
+        env,
+        actor,
+        frames_per_batch=cfg.collector.frames_per_batch,
+        total_frames=cfg.collector.total_frames,
+        init_random_frames=cfg.collector.init_random_frames,
+    )
+    buffer = TensorDictReplayBuffer(
+        storage=LazyTensorStorage(cfg.buffer.size), batch_size=cfg.buffer.batch_size
+    )
+    logger = make_logger(
+        run_dir, f"{algorithm}-{cfg.task}-s{cfg.seed}", config, cfg.wandb.mode, cfg.wandb.project
+    )
+    trainer = Trainer(
+        collector=collector,
+        total_frames=cfg.collector.total_frames,
+        frame_skip=1,
+        optim_steps_per_batch=int(cfg.collector.frames_per_batch * cfg.optim.utd),
+        loss_module=loss,
+        optimizer=optimizer,
+        logger=logger,
+        clip_grad_norm=False,
+        progress_bar=cfg.progress_bar,
+        log_interval=cfg.log_interval,
+    )
+    ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
+    trainer.register_op("post_optim", updater.step)
+    tracker = ScalarTracker(list(tracked_scalars))
+    tracker.register(trainer)
+
+    signature = {"task": cfg.task, "hidden": list(cfg.model.hidden), "config": config}
+
+    def save(row: dict[str, float]) -> None:
+        save_checkpoint(
+            run_dir / "checkpoint.pt",
+            actor=actor,
+            qvalue_params=loss.qvalue_network_params,
+            env=env,
+            metadata={"algorithm": algorithm, "seed": cfg.seed, **row},
+            **signature,
+        )
+
+    evaluation = EvaluationHook(
+        eval_env,
+        actor,
+        MetricsTable(run_dir / "metrics.csv"),
+        interval=cfg.eval.interval,
+        episodes=cfg.eval.episodes,
+        seed=cfg.eval.seed,
+        extra=tracker.pop,
+        on_eval=save,
+    )
+    evaluation.register(trainer)
+    if configure_trainer is not None:
+        configure_trainer(trainer, evaluation)
+
+    start = time.perf_counter()
+    interrupted = False
+    try:
+        trainer.train()
+    except KeyboardInterrupt:
+        interrupted = True
+    if evaluation.last_row is None or evaluation.last_row["frames"] < trainer.collected_frames:
+        evaluation.evaluate(trainer)
+    wall = time.perf_counter() - start
+    rows = evaluation.table.rows()
+    summary = summarize(rows, wall, algorithm, cfg.task, cfg.seed, tracked_scalars)
+    logger.close()
+    collector.shutdown()
+    return RunResult(run_dir, rows, summary, interrupted)
+
+
+def summarize(
+    rows: list[dict[str, float]],
+    wall: float,
+    algorithm: str,
+    task: str,
+    seed: int,
+    tracked: tuple[str, ...] = (),
+) -> dict[str, Any]:
+    first, last = rows[0], rows[-1]
+    summary = {
+        "algorithm": algorithm,
+        "task": task,
+        "seed": seed,
+        "frames": int(last["frames"]),
+        "updates": int(last["updates"]),
+        "eval_return_start": first["eval_return"],
+        "eval_return_end": last["eval_return"],
+        "eval_return_best": max(r["eval_return"] for r in rows),
+        "wall_time_s": wall,
+    }
+    for key in tracked:
+        values = [r[key] for r in rows if key in r]
+        if values:
+            summary[f"mean_{key}"] = sum(values) / len(values)
+    return summary
+
+
+def format_summary(summary: dict[str, Any]) -> str:
+    width = max(len(k) for k in summary)
+    lines = []
+    for key, value in summary.items():
+        text = f"{value:.4g}" if isinstance(value, float) else str(value)
+        lines.append(f"  {key:<{width}}  {text}")
+    return "\n".join(lines)

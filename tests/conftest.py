@@ -1,0 +1,8 @@
+import os
+import sys
+import warnings
+from pathlib import Path
+
+os.environ.setdefault("RL_WARNINGS", "False")
+sys.path.insert(0, str(Path(__file__).parent))
+warnings.filterwarnings("ignore", category=UserWarning, module="torchrl")

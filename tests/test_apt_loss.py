@@ -1,0 +1,288 @@
+"""APTLoss against analytic answers, against SACLoss, and its gradient and target plumbing."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import pytest
+import torch
+from helpers import ACT, OBS, action_spec, random_batch, small_actor, small_critic
+from torchrl.objectives import SACLoss, SoftUpdate
+
+import aptrl_torchrl.objectives.apt as apt_module
+from aptrl_torchrl.models import make_actor, make_critic
+from aptrl_torchrl.objectives import APTLoss, tanh_normal_log_prob
+
+ALPHA = 0.3
+
+
+def linear_actor(weight: torch.Tensor, bias: torch.Tensor):
+    """An actor whose loc is weight @ s + bias (no hidden layer), scale ~ 1."""
+    actor = make_actor(OBS, action_spec(), hidden=())
+    linear = next(m for m in actor.modules() if isinstance(m, torch.nn.Linear))
+    with torch.no_grad():
+        linear.weight.zero_()
+        linear.bias.zero_()
+        linear.weight[:ACT] = weight
+        linear.bias[:ACT] = bias
+    return actor
+
+
+def known_loss(w: torch.Tensor, offsets=(0.5, -0.25), **options) -> APTLoss:
+    """APTLoss with Q_k(s, a) = w . a + offsets[k] and fixed alpha."""
+    g = torch.Generator().manual_seed(3)
+    actor = linear_actor(torch.randn(ACT, OBS, generator=g), torch.randn(ACT, generator=g))
+    source = linear_actor(torch.randn(ACT, OBS, generator=g), torch.randn(ACT, generator=g))
+    critic = make_critic(OBS, ACT, hidden=())
+    loss = APTLoss(actor, critic, source, alpha_init=ALPHA, fixed_alpha=True, **options)
+    params = loss.qvalue_network_params
+    weight_key = next(k for k in params.keys(True, True) if k[-1] == "weight")
+    bias_key = next(k for k in params.keys(True, True) if k[-1] == "bias")
+    with torch.no_grad():
+        params[weight_key].zero_()
+        params[weight_key][..., OBS:] = w
+        params[bias_key].copy_(torch.tensor(offsets).view(2, 1))
+    loss.make_value_estimator(gamma=0.99)
+    return loss
+
+
+@pytest.fixture
+def mode_actions(monkeypatch):
+    """Actions at each actor's mode tanh(loc), with log-prob sum(a): Q and beta become known."""
+
+    def fake_rsample_and_log_prob(dist):
+        action = torch.tanh(dist.root_dist.loc)
+        return action, action.sum(-1)
+
+    monkeypatch.setattr(apt_module, "compute_rsample_log_prob", fake_rsample_and_log_prob)
+
+
+def modes(loss: APTLoss, obs: torch.Tensor):
+    """(a_pi, a_mu) at the two linear actors' modes."""
+
+    def mode(params):
+        flat = {k[-1]: v for k, v in params.items(True, True)}
+        return torch.tanh(obs @ flat["weight"][:ACT].T + flat["bias"][:ACT])
+
+    return mode(loss.actor_network_params), mode(loss.source_actor_network_params)
+
+
+@pytest.mark.parametrize("form", ["q", "soft"])
+@pytest.mark.parametrize("reduction", ["batch", "sample"])
+def test_beta_against_known_critic(mode_actions, form, reduction):
+    w = torch.tensor([0.7, -1.3])
+    loss = known_loss(w, advantage=form, beta_reduction=reduction)
+    batch = random_batch(64)
+    out = loss(batch.clone())
+
+    a_pi, a_mu = modes(loss, batch["observation"])
+    q_pi, q_mu = a_pi @ w - 0.25, a_mu @ w - 0.25  # min over the twin offsets
+    value = q_pi - ALPHA * a_pi.sum(-1)
+    if form == "q":
+        adv_source, adv_target = q_mu - value, q_pi - value
+    else:
+        adv_source = q_mu - ALPHA * a_mu.sum(-1) - value
+        adv_target = torch.zeros_like(q_pi)
+    gap = adv_source - adv_target
+    if form == "q":
+        torch.testing.assert_close(gap, q_mu - q_pi)
+    beta = torch.exp(gap.mean()).expand(64) if reduction == "batch" else torch.exp(gap)
+
+    torch.testing.assert_close(out["beta"], beta.mean())
+    torch.testing.assert_close(out["advantage_source"], adv_source.mean())
+    torch.testing.assert_close(out["advantage_target"], adv_target.mean(), atol=1e-6, rtol=0)
+    cross_entropy = out["cross_entropy"]
+    if reduction == "batch":
+        torch.testing.assert_close(out["loss_transfer"], beta[0] * cross_entropy)
+    assert beta.std() > 0 or reduction == "batch"
+
+
+def test_sample_reduction_weights_each_cross_entropy(mode_actions):
+    w = torch.tensor([2.0, 1.0])
+    loss = known_loss(w, advantage="q", beta_reduction="sample")
+    batch = random_batch(16)
+    out = loss(batch.clone())
+    a_pi, a_mu = modes(loss, batch["observation"])
+    beta = torch.exp((a_mu - a_pi) @ w)
+    with loss.actor_network_params.to_module(loss.actor_network):
+        dist = loss.actor_network.get_dist(batch.clone())
+    cross_entropy = -tanh_normal_log_prob(dist, a_mu)
+    torch.testing.assert_close(out["loss_transfer"], (beta * cross_entropy).mean())
+    torch.testing.assert_close(out["cross_entropy"], cross_entropy.mean())
+
+
+@pytest.mark.parametrize("reduction", ["batch", "sample"])
+def test_beta_clamped_at_beta_max(mode_actions, reduction):
+    loss = known_loss(torch.tensor([1e4, -1e4]), advantage="q", beta_reduction=reduction)
+    batch = random_batch(32)
+    a_pi, a_mu = modes(loss, batch["observation"])
+    gap = (a_mu - a_pi) @ torch.tensor([1e4, -1e4])
+    out = loss(batch.clone())
+    expected = torch.exp(gap.clamp(max=math.log(100.0)))
+    expected = expected.mean() if reduction == "sample" else torch.exp(
+        gap.mean().clamp(max=math.log(100.0))
+    )
+    torch.testing.assert_close(out["beta"], expected)
+    assert out["beta"] <= 100.0 + 1e-4
+    assert torch.isfinite(out["loss_transfer"])
+
+
+def test_fixed_beta_is_used_as_given(mode_actions):
+    loss = known_loss(torch.tensor([1.0, 1.0]), beta=0.25)
+    out = loss(random_batch(8))
+    assert out["beta"].item() == pytest.approx(0.25)
+    torch.testing.assert_close(out["loss_transfer"], 0.25 * out["cross_entropy"])
+
+
+def test_tanh_normal_log_prob_matches_torchrl_inside_the_box():
+    actor = small_actor(0, low=-0.4, high=0.4)
+    batch = random_batch(128)
+    with torch.no_grad():
+        dist = actor.get_dist(batch)
+        action = dist.sample()
+        keep = action.abs().amax(-1) < 0.399
+        torch.testing.assert_close(
+            tanh_normal_log_prob(dist, action)[keep], dist.log_prob(action)[keep],
+            rtol=1e-4, atol=1e-4,
+        )
+
+
+def make_pair(**apt_options):
+    actor, critic, source = small_actor(0), small_critic(1), small_actor(2)
+    torch.manual_seed(10)
+    sac = SACLoss(copy.deepcopy(actor), copy.deepcopy(critic), alpha_init=0.5)
+    apt = APTLoss(actor, critic, source, alpha_init=0.5, **apt_options)
+    apt.qvalue_network_params.data.copy_(sac.qvalue_network_params.data)
+    apt.target_qvalue_network_params.data.copy_(sac.target_qvalue_network_params.data)
+    for loss in (sac, apt):
+        loss.make_value_estimator(gamma=0.99)
+    return sac, apt
+
+
+def test_beta_zero_without_sync_is_exactly_sac():
+    sac, apt = make_pair(beta=0.0, sync_source=False)
+    batch = random_batch(64)
+    torch.manual_seed(123)
+    out_sac = sac(batch.clone())
+    torch.manual_seed(123)
+    out_apt = apt(batch.clone())
+    for key in ("loss_actor", "loss_qvalue", "loss_alpha"):
+        torch.testing.assert_close(out_apt[key], out_sac[key], atol=1e-6, rtol=0)
+    total = lambda out: sum(v for k, v in out.items() if k.startswith("loss_"))  # noqa: E731
+    total(out_sac).backward()
+    total(out_apt).backward()
+    for name in ("actor_network_params", "qvalue_network_params"):
+        g_sac = getattr(sac, name).apply(lambda p: p.grad)
+        g_apt = getattr(apt, name).apply(lambda p: p.grad)
+        for a, b in zip(g_sac.values(True, True), g_apt.values(True, True), strict=True):
+            torch.testing.assert_close(b, a, atol=1e-6, rtol=0, msg=name)
+    assert abs(sac.log_alpha.grad - apt.log_alpha.grad) < 1e-6
+    assert all(p.grad is None for p in apt.source_actor_network_params.values(True, True))
+
+
+GROUPS = ("actor_network_params", "qvalue_network_params", "source_actor_network_params",
+          "source_qvalue_network_params", "log_alpha")
+OWNERS = {
+    "loss_actor": {"actor_network_params"},
+    "loss_transfer": {"actor_network_params"},
+    "loss_qvalue": {"qvalue_network_params"},
+    "loss_alpha": {"log_alpha"},
+    "loss_source_actor": {"source_actor_network_params"},
+    "loss_source_qvalue": {"source_qvalue_network_params"},
+}
+
+
+def grads_by_group(loss: APTLoss) -> set[str]:
+    reached = set()
+    for group in GROUPS:
+        params = getattr(loss, group, None)
+        if params is None:
+            continue
+        tensors = [params] if isinstance(params, torch.Tensor) else params.values(True, True)
+        if any(p.grad is not None and p.grad.abs().sum() > 0 for p in tensors):
+            reached.add(group)
+    return reached
+
+
+@pytest.mark.parametrize("source_critic", ["shared", "own"])
+def test_each_loss_term_reaches_only_its_parameters(source_critic):
+    options = {"alpha_init": 0.5}
+    if source_critic == "own":
+        options.update(source_critic="own", source_qvalue_network=small_critic(4))
+    loss = APTLoss(small_actor(0), small_critic(1), small_actor(2), **options)
+    loss.make_value_estimator(gamma=0.99)
+    expected = set(OWNERS) - ({"loss_source_qvalue"} if source_critic == "shared" else set())
+    batch = random_batch(32)
+    for key in expected:
+        loss.zero_grad(set_to_none=True)
+        torch.manual_seed(0)
+        out = loss(batch.clone())
+        assert set(k for k in out.keys() if k.startswith("loss_")) == expected
+        out[key].backward()
+        assert grads_by_group(loss) == OWNERS[key], key
+
+
+@pytest.mark.parametrize("source_critic", ["shared", "own"])
+def test_soft_update_moves_only_critic_targets(source_critic):
+    options = {}
+    if source_critic == "own":
+        options.update(source_critic="own", source_qvalue_network=small_critic(4))
+    loss = APTLoss(small_actor(0), small_critic(1), small_actor(2), **options)
+    updater = SoftUpdate(loss, tau=0.5)
+    with torch.no_grad():  # move the online critics so that targets have somewhere to go
+        loss.qvalue_network_params.apply_(lambda p: p.add_(1.0))
+        if source_critic == "own":
+            loss.source_qvalue_network_params.apply_(lambda p: p.add_(1.0))
+    before = loss.state_dict()
+    before = {k: v.clone() for k, v in before.items()}
+    updater.step()
+    after = loss.state_dict()
+    moved = {k for k in before if not torch.equal(before[k], after[k])}
+    assert moved, "nothing moved"
+    assert all(k.startswith("target_") and "qvalue" in k for k in moved), moved
+    targets = {k for k in before if k.startswith("target_")}
+    assert moved == targets
+
+
+def test_no_nan_with_saturated_actions_and_large_q():
+    actor, source = small_actor(0), small_actor(2)
+    for module in (actor, source):  # push every action onto +-1
+        last = [m for m in module.modules() if isinstance(m, torch.nn.Linear)][-1]
+        with torch.no_grad():
+            last.bias[:ACT] = torch.tensor([60.0, -60.0])
+    critic = make_critic(OBS, ACT, hidden=())
+    loss = APTLoss(actor, critic, source, advantage="soft", beta_reduction="sample")
+    with torch.no_grad():
+        for key, value in loss.qvalue_network_params.items(True, True):
+            value.fill_(1e4 if key[-1] == "bias" else 0.0)
+    loss.make_value_estimator(gamma=0.99)
+    out = loss(random_batch(32))
+    with loss.actor_network_params.to_module(loss.actor_network):
+        dist = loss.actor_network.get_dist(random_batch(32))
+        assert (1 - dist.sample().abs()).max() < 1e-5  # saturated
+        assert torch.isfinite(tanh_normal_log_prob(dist, torch.ones(32, ACT))).all()
+    for key, value in out.items():
+        assert torch.isfinite(value).all(), key
+    sum(v for k, v in out.items() if k.startswith("loss_")).backward()
+    for p in loss.parameters():
+        if p.grad is not None:
+            assert torch.isfinite(p.grad).all()
+
+
+def test_set_keys_reaches_both_actors():
+    loss = APTLoss(small_actor(0), small_critic(1), small_actor(2))
+    loss.set_keys(reward="r")
+    assert ("next", "r") in loss.in_keys
+    assert "observation" in loss.in_keys
+
+
+@pytest.mark.parametrize(
+    "options",
+    [{"beta": "fancy"}, {"beta": -1.0}, {"beta": float("nan")}, {"advantage": "v"},
+     {"beta_reduction": "median"}, {"source_critic": "theirs"}, {"beta_max": 0.0},
+     {"source_critic": "own"}],
+)
+def test_bad_options_raise(options):
+    with pytest.raises(ValueError):
+        APTLoss(small_actor(0), small_critic(1), small_actor(2), **options)

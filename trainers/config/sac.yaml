@@ -1,0 +1,45 @@
+# SAC from scratch on one task. Defaults: the paper's hyperparameters (appendix
+# `table:algo_params`): 4x200 networks, lr 3e-4, replay 1e5, batch 64, 1000-step episodes.
+# `preset=authors` switches to the authors' public-code choices.
+defaults:
+  - _self_
+  - preset: null
+
+task: halfcheetah/damping/source
+seed: 0
+threads: 1              # torch intra-op threads
+progress_bar: true
+log_interval: 1000      # frames between loss logs
+
+model:
+  hidden: [200, 200, 200, 200]
+loss:
+  gamma: 0.99
+  tau: 0.005            # SoftUpdate rate of the target critic
+  loss_function: l2
+  alpha_init: 1.0
+  fixed_alpha: false
+optim:
+  lr: 3.0e-4
+  alpha_lr: 3.0e-4
+  utd: 1.0              # gradient updates per collected frame
+collector:
+  total_frames: 100000
+  frames_per_batch: 50  # the paper's 50 gradient updates per iteration
+  init_random_frames: 5000
+buffer:
+  size: 100000
+  batch_size: 64
+eval:
+  interval: 5000        # frames between evaluations (deterministic policy)
+  episodes: 5
+  seed: 1000            # episode i of every evaluation uses seed + i
+wandb:
+  mode: offline         # offline | online | disabled
+  project: aptrl-torchrl
+
+hydra:
+  run:
+    dir: runs/sac/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+  job:
+    chdir: false
