@@ -1,4 +1,4 @@
-"""`APTLoss`: advantage-based policy transfer (APT-RL, paper Section `sec:aptrl`, Algorithm `alg:apt_rl`).
+"""`APTLoss`: advantage-based policy transfer (APT-RL, Section `sec:aptrl`, Algorithm `alg:apt_rl`).
 
 APT-RL is SAC on the target task plus two terms:
 

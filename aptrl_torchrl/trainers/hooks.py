@@ -158,7 +158,9 @@ class ScalarTracker(TrainerHookBase):
         self._count += 1
 
     def pop(self) -> dict[str, float]:
-        out = {k: s / self._count for k, s in self._sums.items()} if self._count else {}
+        """The means since the last call (NaN where no update ran in between)."""
+        count = self._count or float("nan")
+        out = {k: s / count for k, s in self._sums.items()}
         self._sums = dict.fromkeys(self.keys, 0.0)
         self._count = 0
         return out

@@ -8,6 +8,7 @@ run (Ctrl-C) still writes its checkpoint and summary.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -49,14 +50,25 @@ def make_actor_critic(env: EnvBase, hidden: list[int]):
     return actor, critic
 
 
-def make_optimizer(loss: SACLoss, lr: float, alpha_lr: float) -> torch.optim.Optimizer:
-    """One Adam over all trainable loss parameters; the temperature gets its own rate."""
-    alpha = [p for n, p in loss.named_parameters() if n == "log_alpha"]
-    rest = [p for n, p in loss.named_parameters() if n != "log_alpha"]
-    groups = [{"params": rest, "lr": lr}]
-    if alpha:
-        groups.append({"params": alpha, "lr": alpha_lr})
-    return torch.optim.Adam(groups)
+def make_optimizer(
+    loss: SACLoss, lr: float, group_lrs: dict[str, float] | None = None
+) -> torch.optim.Optimizer:
+    """One Adam over all trainable loss parameters.
+
+    `group_lrs` maps a parameter-name prefix (e.g. ``"log_alpha"``,
+    ``"source_actor_network_params"``) to its own learning rate; the rest use `lr`.
+    """
+    group_lrs = group_lrs or {}
+    groups: dict[str, list[torch.nn.Parameter]] = {prefix: [] for prefix in group_lrs}
+    groups[""] = []
+    for name, param in loss.named_parameters():
+        if param.requires_grad:
+            prefix = next((p for p in group_lrs if name.startswith(p)), "")
+            groups[prefix].append(param)
+    lrs = {"": lr, **group_lrs}
+    return torch.optim.Adam(
+        [{"params": params, "lr": lrs[prefix]} for prefix, params in groups.items() if params]
+    )
 
 
 @dataclass
@@ -88,7 +100,11 @@ def run_training(
     loss, actor = build_loss(env)
     loss.make_value_estimator(gamma=cfg.loss.gamma)
     updater = SoftUpdate(loss, tau=cfg.loss.tau)
-    optimizer = make_optimizer(loss, cfg.optim.lr, cfg.optim.alpha_lr)
+    group_lrs = {"log_alpha": cfg.optim.alpha_lr}
+    if "source_lr" in cfg.optim:
+        group_lrs["source_actor_network_params"] = cfg.optim.source_lr
+        group_lrs["source_qvalue_network_params"] = cfg.optim.source_lr
+    optimizer = make_optimizer(loss, cfg.optim.lr, group_lrs)
 
     collector = Collector(
         env,
@@ -183,7 +199,7 @@ def summarize(
         "wall_time_s": wall,
     }
     for key in tracked:
-        values = [r[key] for r in rows if key in r]
+        values = [r[key] for r in rows if key in r and math.isfinite(r[key])]
         if values:
             summary[f"mean_{key}"] = sum(values) / len(values)
     return summary

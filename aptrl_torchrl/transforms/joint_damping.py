@@ -1,4 +1,4 @@
-"""`JointDamping`: set the damping of named MuJoCo joints (paper, table `table:exp`, HalfCheetah)."""
+"""`JointDamping`: set the damping of named MuJoCo joints (table `table:exp`, HalfCheetah)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,6 @@ from typing import Any
 import mujoco
 
 from .mujoco_model import MujocoModelTransform
-
 
 _ONE_DOF_JOINTS = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
 

@@ -1,0 +1,62 @@
+"""Checkpoints round-trip, and `load_source` refuses an env whose specs differ."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from torchrl.envs import GymEnv
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+from torchrl.objectives import SACLoss
+
+from aptrl_torchrl import load_source, make_env
+from aptrl_torchrl.checkpoint import load_qvalue_params, save_checkpoint
+from aptrl_torchrl.trainers.off_policy import make_actor_critic
+
+HIDDEN = [32, 32]
+
+
+@pytest.fixture(scope="module")
+def checkpoint(tmp_path_factory):
+    env = make_env("halfcheetah/damping/source")
+    actor, critic = make_actor_critic(env, HIDDEN)
+    loss = SACLoss(actor, critic, action_spec=env.action_spec)
+    path = tmp_path_factory.mktemp("ckpt") / "checkpoint.pt"
+    save_checkpoint(
+        path, actor=actor, qvalue_params=loss.qvalue_network_params, env=env,
+        task="halfcheetah/damping/source", hidden=HIDDEN, config={"seed": 3},
+        metadata={"eval_return": 12.5},
+    )
+    return path, env, actor, loss
+
+
+def test_load_source_restores_the_actor(checkpoint):
+    path, env, actor, _ = checkpoint
+    source, info = load_source(path, make_env("halfcheetah/damping/T4"))
+    assert info["task"] == "halfcheetah/damping/source"
+    assert info["metadata"]["eval_return"] == 12.5
+    assert info["config"] == {"seed": 3}
+    td = env.reset()
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        torch.testing.assert_close(source(td.clone())["action"], actor(td.clone())["action"])
+
+
+def test_twin_critic_weights_round_trip(checkpoint):
+    path, _, _, loss = checkpoint
+    params = load_qvalue_params(path)
+    for key, value in loss.qvalue_network_params.items(True, True):
+        torch.testing.assert_close(params[key], value.detach())
+
+
+def test_mismatched_env_names_both_shapes(checkpoint):
+    path, *_ = checkpoint
+    with pytest.raises(ValueError, match=r"\[17\].*\[3\]"):
+        load_source(path, GymEnv("Pendulum-v1"))
+
+
+def test_not_a_checkpoint(tmp_path):
+    bogus = tmp_path / "bogus.pt"
+    torch.save({"weights": 1}, bogus)
+    with pytest.raises(ValueError, match="not an aptrl-torchrl checkpoint"):
+        load_source(bogus)
+    with pytest.raises(FileNotFoundError):
+        load_source(tmp_path / "missing.pt")

@@ -1,0 +1,58 @@
+"""APT-RL on a target task: `python trainers/apt.py task=halfcheetah/damping/T2 loss.beta=1.0`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from aptrl_torchrl.checkpoint import build_critic, load_qvalue_params, load_source
+from aptrl_torchrl.objectives import APTLoss
+from aptrl_torchrl.trainers.off_policy import (
+    format_summary,
+    make_actor_critic,
+    run_training,
+    sac_loss_kwargs,
+)
+
+DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
+
+
+def build_apt_loss(cfg: DictConfig, env):
+    source_path = Path(hydra.utils.to_absolute_path(cfg.source))
+    source_actor, info = load_source(source_path, env)
+    actor, critic = make_actor_critic(env, list(cfg.model.hidden))
+    options = {
+        "beta": cfg.loss.beta if cfg.loss.beta == "advantage" else float(cfg.loss.beta),
+        "advantage": cfg.loss.advantage,
+        "beta_reduction": cfg.loss.beta_reduction,
+        "beta_max": cfg.loss.beta_max,
+        "sync_source": cfg.loss.sync_source,
+        "source_critic": cfg.loss.source_critic,
+    }
+    if cfg.loss.source_critic == "own":
+        options["source_qvalue_network"] = build_critic(info)
+    loss = APTLoss(actor, critic, source_actor, **options, **sac_loss_kwargs(cfg.loss, env))
+    if cfg.loss.source_critic == "own":
+        loss.source_qvalue_network_params.data.update_(load_qvalue_params(source_path))
+        loss.target_source_qvalue_network_params.data.update_(load_qvalue_params(source_path))
+    return loss, actor
+
+
+@hydra.main(config_path="config", config_name="apt", version_base=None)
+def main(cfg: DictConfig) -> None:
+    result = run_training(
+        cfg,
+        Path(HydraConfig.get().runtime.output_dir),
+        lambda env: build_apt_loss(cfg, env),
+        "apt",
+        tracked_scalars=DIAGNOSTICS,
+    )
+    print(("Interrupted. " if result.interrupted else "") + f"Run folder: {result.run_dir}")
+    print(format_summary(result.summary))
+
+
+if __name__ == "__main__":
+    main()

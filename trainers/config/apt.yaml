@@ -1,0 +1,28 @@
+# APT-RL on a target task from a source checkpoint (paper Algorithm `alg:apt_rl`).
+# Everything not set here comes from sac.yaml (the paper's hyperparameters);
+# `preset=authors` switches to the authors' public-code choices.
+defaults:
+  - sac
+  - _self_
+
+task: halfcheetah/damping/T1
+source: checkpoints/halfcheetah_source.pt   # trained by trainers/sac.py, see README
+
+loss:
+  beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)
+  advantage: soft         # soft (eq:adv) | q (eq:adv_old)
+  beta_reduction: batch   # batch (one beta per step) | sample
+  beta_max: 100.0
+  sync_source: true       # train the source actor with J1(psi) on target data
+  source_critic: shared   # shared (paper) | own (authors' code)
+optim:
+  source_lr: 3.0e-4       # alpha_S of Algorithm 1
+collector:
+  total_frames: 20000     # `make run`: about 12 minutes on 2 CPU cores
+  init_random_frames: 5000
+eval:
+  interval: 2000
+
+hydra:
+  run:
+    dir: runs/apt/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
