@@ -187,39 +187,52 @@ class APTLoss(SACLoss):
         td_q = vmap_fn(td_q, params)
         return td_q.get(self.tensor_keys.state_action_value).min(0)[0].squeeze(-1)
 
-    def _target_actor_terms(self, tensordict: TensorDictBase):
-        """pi_phi's distribution, a reparametrised a_pi, log pi(a_pi|s) and SAC's actor loss."""
-        with set_exploration_type(ExplorationType.RANDOM), self.actor_network_params.to_module(
-            self.actor_network, preserve_module_state=False
+    def _sample(self, actor, params, tensordict: TensorDictBase):
+        """A reparametrised action of `actor` (with `params`), its log-prob and distribution."""
+        with set_exploration_type(ExplorationType.RANDOM), params.to_module(
+            actor, preserve_module_state=False
         ):
-            dist = self.actor_network.get_dist(tensordict)
+            dist = actor.get_dist(tensordict)
             action, log_prob = compute_rsample_log_prob(dist)
-        q = self._min_q(
-            tensordict, action, self._cached_detached_qvalue_params, self._vmap_qnetworkN0
-        )
-        loss_actor = self._alpha * log_prob - q
-        return dist, log_prob, q, loss_actor
+        return dist, action, log_prob
 
-    def _source_actor_terms(self, tensordict: TensorDictBase):
-        """A reparametrised a_mu ~ mu_psi, log mu(a_mu|s), and J1(psi) when `sync_source`."""
+    def _actor_side(self, tensordict: TensorDictBase):
+        """Samples of both actors and the critic values that the actor-side losses need.
+
+        Returns pi's distribution, log pi(a_pi|s), Q(s, a_pi) (differentiable in a_pi),
+        the detached a_mu, log mu(a_mu|s), Q(s, a_mu), and J1(psi) per sample (or None).
+        With the shared critic and `sync_source`, Q(s, a_pi) and Q(s, a_mu) come from one
+        critic call, and J1(psi)'s Q(s, a_mu) is the one beta uses.
+        """
+        critic = self._cached_detached_qvalue_params
+        dist, a_pi, log_pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
         with torch.set_grad_enabled(self.sync_source and torch.is_grad_enabled()):
-            with set_exploration_type(
-                ExplorationType.RANDOM
-            ), self.source_actor_network_params.to_module(
-                self.source_actor_network, preserve_module_state=False
-            ):
-                dist = self.source_actor_network.get_dist(tensordict)
-                action, log_prob = compute_rsample_log_prob(dist)
-            loss_source = None
-            if self.sync_source:
-                if self.source_critic == "own":
-                    params = self.source_qvalue_network_params.detach()
-                    vmap_fn = self._vmap_source_qnetworkN0
-                else:
-                    params, vmap_fn = self._cached_detached_qvalue_params, self._vmap_qnetworkN0
-                q_source_critic = self._min_q(tensordict, action, params, vmap_fn)
-                loss_source = self._alpha * log_prob - q_source_critic
-        return action.detach(), log_prob.detach(), loss_source
+            _, a_mu, log_mu = self._sample(
+                self.source_actor_network, self.source_actor_network_params, tensordict
+            )
+        loss_source = None
+        if self.sync_source and self.source_critic == "shared":
+            q = self._min_q(
+                tensordict.expand(2, *tensordict.shape),
+                torch.stack([a_pi, a_mu]),
+                critic,
+                self._vmap_qnetworkN0,
+            )
+            q_pi, q_mu = q.unbind(0)
+            loss_source = self._alpha * log_mu - q_mu
+        else:
+            q_pi = self._min_q(tensordict, a_pi, critic, self._vmap_qnetworkN0)
+            with torch.no_grad():
+                q_mu = self._min_q(tensordict, a_mu, critic, self._vmap_qnetworkN0)
+            if self.sync_source:  # the source's own critic
+                q_own = self._min_q(
+                    tensordict,
+                    a_mu,
+                    self.source_qvalue_network_params.detach(),
+                    self._vmap_source_qnetworkN0,
+                )
+                loss_source = self._alpha * log_mu - q_own
+        return dist, log_pi, q_pi, a_mu.detach(), log_mu.detach(), q_mu.detach(), loss_source
 
     def _beta(self, advantage_gap: Tensor) -> Tensor:
         """beta_t = exp(A_S - A_T) (eq. `eq:adv`), exponent clamped at log(beta_max)."""
@@ -265,13 +278,11 @@ class APTLoss(SACLoss):
             raise NotImplementedError("APTLoss supports reduction='mean' only.")
         loss_qvalue, value_metadata = self.qvalue_v2_loss(tensordict)
         tensordict.set(self.tensor_keys.priority, value_metadata["td_error"])
-        dist, log_pi, q_pi, loss_actor = self._target_actor_terms(tensordict)
-        a_mu, log_mu, loss_source = self._source_actor_terms(tensordict)
+        dist, log_pi, q_pi, a_mu, log_mu, q_mu, loss_source = self._actor_side(tensordict)
+        loss_actor = self._alpha * log_pi - q_pi  # J1(phi), eq. `eq:sac_loss`
 
         with torch.no_grad():
-            q_mu = self._min_q(
-                tensordict, a_mu, self._cached_detached_qvalue_params, self._vmap_qnetworkN0
-            )
+            q_pi = q_pi.detach()
             soft_value = q_pi - self._alpha * log_pi.detach()  # V(s) of pi_phi, one sample
             if self.advantage == "soft":
                 advantage_source = q_mu - self._alpha * log_mu - soft_value
