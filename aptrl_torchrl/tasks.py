@@ -1,8 +1,30 @@
 """Named source and target tasks (paper, Appendix `app:exp_details`, table `table:exp`).
 
 `make_env("halfcheetah/damping/T1")` returns a TorchRL env: the gymnasium MuJoCo env wrapped in
-`GymEnv`, the task's model edits as transforms, float32 observations and an episode-return
-counter (`episode_reward`).
+`GymEnv`, the task's edits as transforms, float32 observations and the episode return
+(`episode_reward`). Every table value and the XML element it sets:
+
+* HalfCheetah-v5 damping: joints bthigh, bshin, bfoot, fthigh, fshin, ffoot ->
+  `model.dof_damping` of that joint (`JointDamping`).
+* HalfCheetah-v5 reward: forward-reward weight -> weight of `info["reward_forward"]`, the
+  control cost keeps weight 1 (`RewardWeights`). The paper's targets are -2, -1, 1, 2 against
+  the source's +1, so T3 (weight 1) equals the source: a control.
+* Ant-v5 legs (`include_cfrc_ext_in_observation=False`, the paper's 27-dim observation): the
+  table's "upper/lower length" are the per-axis components of the capsules' `fromto` ends,
+  0.2 for the hip-to-knee geoms `*_leg_geom` and 0.4 for the end pieces `*_ankle_geom`; an
+  upper-length change moves the knee body with it. The XML's leg names do not match the
+  geometry (forward is +x, left is +y: `front_right_leg` sits at (-x, +y)), so the table's
+  names map to the geometry: front-left = `left_leg_geom`/`left_ankle_geom` (+x, +y),
+  front-right = `rightback_leg_geom`/`fourth_ankle_geom` (+x, -y), back-left =
+  `right_leg_geom`/`right_ankle_geom` (-x, +y), back-right = `back_leg_geom`/
+  `third_ankle_geom` (-x, -y). T1, T2 and T4 read the same under the XML's names; T3 does not.
+* Humanoid-v5 (348-dim observation): "shin length" is the length of `right_shin1`'s `fromto`
+  (0.3); by default the foot body moves with the shin's end so the leg really shortens
+  (``geometry="carry"``); ``geometry="literal"`` edits the capsule alone. "Upper arm 0.277" is
+  the length of `right_uarm1`/`left_uarm1`'s `fromto` (0.16 * sqrt(3) = 0.2771), scaled by
+  value / 0.277 so the source is unchanged; the lower-arm body moves with it by default.
+  Sizes are radii (`size[0]`): shins `*_shin1`, feet `*_foot` (spheres), lower arms `*_larm`,
+  hands `*_hand` (spheres).
 """
 
 from __future__ import annotations
@@ -13,47 +35,165 @@ from typing import Any
 
 from torchrl.envs import Compose, DoubleToFloat, GymEnv, RewardSum, Transform, TransformedEnv
 
-from .transforms import JointDamping
+from .transforms import BodyGeometry, GeomEdit, JointDamping, RewardWeights, read_reward_terms
+
+LEVELS = ("source", "T1", "T2", "T3", "T4")
 
 HALFCHEETAH_JOINTS = ("bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot")
-# Table `table:exp`: HalfCheetah joint damping, source (gymnasium's XML values) and T1-T4.
-HALFCHEETAH_DAMPING = {
-    "source": (6.0, 4.5, 3.0, 4.5, 3.0, 1.5),
-    "T1": (9.0, 6.0, 3.0, 9.0, 6.0, 3.0),
-    "T2": (12.0, 9.0, 6.0, 12.0, 9.0, 6.0),
-    "T3": (15.0, 12.0, 9.0, 15.0, 12.0, 9.0),
-    "T4": (18.0, 15.0, 12.0, 18.0, 15.0, 12.0),
+HALFCHEETAH_DAMPING = dict(
+    zip(
+        LEVELS,
+        [
+            (6.0, 4.5, 3.0, 4.5, 3.0, 1.5),  # gymnasium's half_cheetah.xml
+            (9.0, 6.0, 3.0, 9.0, 6.0, 3.0),
+            (12.0, 9.0, 6.0, 12.0, 9.0, 6.0),
+            (15.0, 12.0, 9.0, 15.0, 12.0, 9.0),
+            (18.0, 15.0, 12.0, 18.0, 15.0, 12.0),
+        ],
+        strict=True,
+    )
+)
+HALFCHEETAH_FORWARD_WEIGHT = dict(zip(LEVELS, [1.0, -2.0, -1.0, 1.0, 2.0], strict=True))
+
+# Table rows: fright, fleft, bright, bleft legs, each (upper, lower) length per axis.
+ANT_LEGS = {  # table leg -> (upper geom, lower geom) by geometry, see the module docstring
+    "front_right": ("rightback_leg_geom", "fourth_ankle_geom"),
+    "front_left": ("left_leg_geom", "left_ankle_geom"),
+    "back_right": ("back_leg_geom", "third_ankle_geom"),
+    "back_left": ("right_leg_geom", "right_ankle_geom"),
 }
+ANT_SOURCE_LENGTHS = (0.2, 0.4)
+ANT_LENGTHS = dict(
+    zip(
+        LEVELS,
+        [
+            ((0.2, 0.4), (0.2, 0.4), (0.2, 0.4), (0.2, 0.4)),
+            ((0.2, 0.5), (0.2, 0.5), (0.2, 0.5), (0.2, 0.5)),
+            ((0.2, 0.2), (0.2, 0.2), (0.2, 0.2), (0.2, 0.2)),
+            ((0.2, 0.3), (0.2, 0.3), (0.2, 0.5), (0.2, 0.5)),
+            ((0.2, 0.3), (0.2, 0.3), (0.2, 0.3), (0.2, 0.5)),
+        ],
+        strict=True,
+    )
+)
+
+HUMANOID_ROWS = (  # (table row, geom, what, source value)
+    ("right shin length", "right_shin1", "length", 0.30),
+    ("right upper arm", "right_uarm1", "length", 0.277),
+    ("left upper arm", "left_uarm1", "length", 0.277),
+    ("right shin size", "right_shin1", "radius", 0.049),
+    ("left shin size", "left_shin1", "radius", 0.049),
+    ("right foot size", "right_foot", "radius", 0.075),
+    ("left foot size", "left_foot", "radius", 0.075),
+    ("right lower arm size", "right_larm", "radius", 0.031),
+    ("left lower arm size", "left_larm", "radius", 0.031),
+    ("right hand size", "right_hand", "radius", 0.04),
+    ("left hand size", "left_hand", "radius", 0.04),
+)
+HUMANOID_VALUES = dict(
+    zip(
+        LEVELS,
+        [
+            (0.30, 0.277, 0.277, 0.049, 0.049, 0.075, 0.075, 0.031, 0.031, 0.04, 0.04),
+            (0.05, 0.277, 0.277, 0.049, 0.049, 0.075, 0.075, 0.031, 0.031, 0.04, 0.04),
+            (0.05, 0.139, 0.139, 0.049, 0.049, 0.075, 0.075, 0.031, 0.031, 0.04, 0.04),
+            (0.30, 0.277, 0.277, 0.01, 0.01, 0.01, 0.01, 0.031, 0.031, 0.04, 0.04),
+            (0.30, 0.277, 0.277, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01),
+        ],
+        strict=True,
+    )
+)
+
+GEOMETRY_READINGS = ("carry", "literal")
 
 
 @dataclass(frozen=True)
 class TaskSpec:
-    """A gymnasium env id, its constructor kwargs and the transforms that make the task."""
+    """A gymnasium env id, its kwargs, and the transforms (built per env) that make the task."""
 
     name: str
     gym_id: str
     gym_kwargs: dict[str, Any] = field(default_factory=dict)
-    transforms: Callable[[], list[Transform]] = list
-    description: str = ""
+    transforms: Callable[[str], list[Transform]] = lambda geometry: []
+    reward_terms: tuple[str, ...] = ()
+    values: dict[str, float] = field(default_factory=dict)
 
 
 def _damping_task(level: str) -> TaskSpec:
     damping = dict(zip(HALFCHEETAH_JOINTS, HALFCHEETAH_DAMPING[level], strict=True))
     return TaskSpec(
-        name=f"halfcheetah/damping/{level}",
-        gym_id="HalfCheetah-v5",
-        transforms=lambda: [JointDamping(damping)],
-        description="dof_damping of " + ", ".join(f"{k}={v}" for k, v in damping.items()),
+        f"halfcheetah/damping/{level}",
+        "HalfCheetah-v5",
+        transforms=lambda geometry: [JointDamping(damping)],
+        values={f"{joint} damping": v for joint, v in damping.items()},
+    )
+
+
+def _reward_task(level: str) -> TaskSpec:
+    weight = HALFCHEETAH_FORWARD_WEIGHT[level]
+    return TaskSpec(
+        f"halfcheetah/reward/{level}",
+        "HalfCheetah-v5",
+        transforms=lambda geometry: [RewardWeights(forward=weight, ctrl=1.0)],
+        reward_terms=("forward", "ctrl"),
+        values={"forward reward weight": weight},
+    )
+
+
+def ant_edits(level: str) -> dict[str, GeomEdit]:
+    edits = {}
+    for (upper, lower), (upper_len, lower_len) in zip(
+        ANT_LEGS.values(), ANT_LENGTHS[level], strict=True
+    ):
+        edits[upper] = GeomEdit(length_scale=upper_len / ANT_SOURCE_LENGTHS[0])
+        edits[lower] = GeomEdit(length_scale=lower_len / ANT_SOURCE_LENGTHS[1])
+    return edits
+
+
+def humanoid_edits(level: str, carry_children: bool = True) -> dict[str, GeomEdit]:
+    edits: dict[str, dict[str, Any]] = {}
+    for (_, geom, what, source), value in zip(HUMANOID_ROWS, HUMANOID_VALUES[level], strict=True):
+        entry = edits.setdefault(geom, {"carry_children": carry_children})
+        if what == "length":
+            entry["length_scale"] = value / source
+        else:
+            entry["radius"] = value
+    return {geom: GeomEdit(**entry) for geom, entry in edits.items()}
+
+
+def _ant_task(level: str) -> TaskSpec:
+    values = {}
+    for leg, lengths in zip(ANT_LEGS, ANT_LENGTHS[level], strict=True):
+        values[f"{leg} upper length"], values[f"{leg} lower length"] = lengths
+    return TaskSpec(
+        f"ant/legs/{level}",
+        "Ant-v5",
+        {"include_cfrc_ext_in_observation": False},
+        transforms=lambda geometry: [BodyGeometry(ant_edits(level))],
+        values=values,
+    )
+
+
+def _humanoid_task(level: str) -> TaskSpec:
+    return TaskSpec(
+        f"humanoid/body/{level}",
+        "Humanoid-v5",
+        transforms=lambda geometry: [
+            BodyGeometry(humanoid_edits(level, carry_children=geometry == "carry"))
+        ],
+        values={row[0]: v for row, v in zip(HUMANOID_ROWS, HUMANOID_VALUES[level], strict=True)},
     )
 
 
 TASKS: dict[str, TaskSpec] = {
-    spec.name: spec for spec in (_damping_task(level) for level in HALFCHEETAH_DAMPING)
+    spec.name: spec
+    for make in (_damping_task, _reward_task, _ant_task, _humanoid_task)
+    for spec in map(make, LEVELS)
 }
 
 
 def list_tasks() -> list[str]:
-    """All task names, sources and targets."""
+    """All 20 task names: four families, each a source and targets T1-T4."""
     return list(TASKS)
 
 
@@ -63,11 +203,22 @@ def get_task(task: str) -> TaskSpec:
     return TASKS[task]
 
 
-def make_env(task: str, seed: int | None = None, device: str = "cpu") -> TransformedEnv:
-    """Build the named task as a TorchRL env with float32 observations and `episode_reward`."""
+def make_env(
+    task: str, seed: int | None = None, device: str = "cpu", geometry: str = "carry"
+) -> TransformedEnv:
+    """The named task as a TorchRL env with float32 observations and `episode_reward`.
+
+    `geometry` picks the reading of the Humanoid length rows: ``"carry"`` (child bodies move
+    with a capsule's end) or ``"literal"`` (the capsule alone).
+    """
     spec = get_task(task)
+    if geometry not in GEOMETRY_READINGS:
+        raise ValueError(f"geometry must be one of {GEOMETRY_READINGS}, got {geometry!r}.")
     base = GymEnv(spec.gym_id, device=device, **spec.gym_kwargs)
-    env = TransformedEnv(base, Compose(*spec.transforms(), DoubleToFloat(), RewardSum()))
+    if spec.reward_terms:
+        read_reward_terms(base, list(spec.reward_terms))
+    to_float = DoubleToFloat(in_keys=["observation", *(f"reward_{t}" for t in spec.reward_terms)])
+    env = TransformedEnv(base, Compose(*spec.transforms(geometry), to_float, RewardSum()))
     if seed is not None:
         env.set_seed(seed)
     return env

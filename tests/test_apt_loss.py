@@ -120,8 +120,10 @@ def test_beta_clamped_at_beta_max(mode_actions, reduction):
     gap = (a_mu - a_pi) @ torch.tensor([1e4, -1e4])
     out = loss(batch.clone())
     expected = torch.exp(gap.clamp(max=math.log(100.0)))
-    expected = expected.mean() if reduction == "sample" else torch.exp(
-        gap.mean().clamp(max=math.log(100.0))
+    expected = (
+        expected.mean()
+        if reduction == "sample"
+        else torch.exp(gap.mean().clamp(max=math.log(100.0)))
     )
     torch.testing.assert_close(out["beta"], expected)
     assert out["beta"] <= 100.0 + 1e-4
@@ -143,8 +145,10 @@ def test_tanh_normal_log_prob_matches_torchrl_inside_the_box():
         action = dist.sample()
         keep = action.abs().amax(-1) < 0.399
         torch.testing.assert_close(
-            tanh_normal_log_prob(dist, action)[keep], dist.log_prob(action)[keep],
-            rtol=1e-4, atol=1e-4,
+            tanh_normal_log_prob(dist, action)[keep],
+            dist.log_prob(action)[keep],
+            rtol=1e-4,
+            atol=1e-4,
         )
 
 
@@ -181,8 +185,13 @@ def test_beta_zero_without_sync_is_exactly_sac():
     assert all(p.grad is None for p in apt.source_actor_network_params.values(True, True))
 
 
-GROUPS = ("actor_network_params", "qvalue_network_params", "source_actor_network_params",
-          "source_qvalue_network_params", "log_alpha")
+GROUPS = (
+    "actor_network_params",
+    "qvalue_network_params",
+    "source_actor_network_params",
+    "source_qvalue_network_params",
+    "log_alpha",
+)
 OWNERS = {
     "loss_actor": {"actor_network_params"},
     "loss_transfer": {"actor_network_params"},
@@ -279,9 +288,16 @@ def test_set_keys_reaches_both_actors():
 
 @pytest.mark.parametrize(
     "options",
-    [{"beta": "fancy"}, {"beta": -1.0}, {"beta": float("nan")}, {"advantage": "v"},
-     {"beta_reduction": "median"}, {"source_critic": "theirs"}, {"beta_max": 0.0},
-     {"source_critic": "own"}],
+    [
+        {"beta": "fancy"},
+        {"beta": -1.0},
+        {"beta": float("nan")},
+        {"advantage": "v"},
+        {"beta_reduction": "median"},
+        {"source_critic": "theirs"},
+        {"beta_max": 0.0},
+        {"source_critic": "own"},
+    ],
 )
 def test_bad_options_raise(options):
     with pytest.raises(ValueError):

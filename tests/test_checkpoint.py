@@ -22,8 +22,13 @@ def checkpoint(tmp_path_factory):
     loss = SACLoss(actor, critic, action_spec=env.action_spec)
     path = tmp_path_factory.mktemp("ckpt") / "checkpoint.pt"
     save_checkpoint(
-        path, actor=actor, qvalue_params=loss.qvalue_network_params, env=env,
-        task="halfcheetah/damping/source", hidden=HIDDEN, config={"seed": 3},
+        path,
+        actor=actor,
+        qvalue_params=loss.qvalue_network_params,
+        env=env,
+        task="halfcheetah/damping/source",
+        hidden=HIDDEN,
+        config={"seed": 3},
         metadata={"eval_return": 12.5},
     )
     return path, env, actor, loss

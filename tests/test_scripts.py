@@ -1,29 +1,44 @@
-"""`trainers/sac.py` and `trainers/apt.py` end to end on a few hundred frames."""
+"""`trainers/sac.py` and `trainers/apt.py` end to end on a few hundred frames, for every robot."""
 
 from __future__ import annotations
 
 import csv
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from hydra import compose, initialize_config_dir
 
-from aptrl_torchrl import load_source
+from aptrl_torchrl import list_tasks, load_source, make_env
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = [
-    "model.hidden=[32,32]", "collector.total_frames=300", "collector.init_random_frames=100",
-    "eval.interval=150", "eval.episodes=1", "progress_bar=false", "wandb.mode=disabled",
+    "model.hidden=[32,32]",
+    "collector.total_frames=300",
+    "collector.init_random_frames=100",
+    "eval.interval=150",
+    "eval.episodes=1",
+    "eval.max_steps=100",
+    "progress_bar=false",
+    "wandb.mode=disabled",
 ]
+SOURCES = {
+    "halfcheetah": "halfcheetah/damping/source",
+    "ant": "ant/legs/source",
+    "humanoid": "humanoid/body/source",
+}
 
 
-def run_script(name: str, run_dir: Path, *overrides: str) -> str:
-    cmd = [sys.executable, str(ROOT / "trainers" / name), *TINY, f"hydra.run.dir={run_dir}",
-           *overrides]
-    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr[-3000:]
-    return done.stdout
+def run_script(name: str, run_dir: Path, *overrides: str, check: bool = True):
+    cmd = [sys.executable, str(ROOT / "trainers" / name), *TINY, f"hydra.run.dir={run_dir}"]
+    done = subprocess.run(
+        [*cmd, *overrides], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
+    if check:
+        assert done.returncode == 0, done.stderr[-3000:]
+    return done
 
 
 def read_metrics(run_dir: Path) -> list[dict[str, str]]:
@@ -32,46 +47,83 @@ def read_metrics(run_dir: Path) -> list[dict[str, str]]:
 
 
 @pytest.fixture(scope="module")
-def sac_run(tmp_path_factory):
-    run_dir = tmp_path_factory.mktemp("sac")
-    stdout = run_script("sac.py", run_dir, "task=halfcheetah/damping/source")
-    return run_dir, stdout
+def sac_runs(tmp_path_factory):
+    """A tiny SAC source per robot: its run folder and stdout."""
+    runs = {}
+    for robot, task in SOURCES.items():
+        run_dir = tmp_path_factory.mktemp(robot)
+        runs[robot] = run_dir, run_script("sac.py", run_dir, f"task={task}").stdout
+    return runs
 
 
-def test_sac_writes_a_run_folder(sac_run):
-    run_dir, stdout = sac_run
+def test_sac_writes_a_run_folder(sac_runs):
+    run_dir, stdout = sac_runs["halfcheetah"]
     assert (run_dir / "config.yaml").is_file()
     rows = read_metrics(run_dir)
     assert [int(r["frames"]) for r in rows] == [0, 150, 300]
     # 50 updates per 50-frame batch, from the batch that completes the 100 warm-up frames on
     assert int(rows[-1]["updates"]) == 250
-    actor, info = load_source(run_dir / "checkpoint.pt")
+    _, info = load_source(run_dir / "checkpoint.pt")
     assert info["task"] == "halfcheetah/damping/source"
     assert info["metadata"]["frames"] == 300
     assert "eval_return_end" in stdout
 
 
 @pytest.mark.parametrize(
-    "options",
-    [[], ["loss.beta=0.5", "loss.advantage=q", "loss.beta_reduction=sample"],
-     ["loss.source_critic=own", "loss.sync_source=true"], ["preset=authors"]],
-    ids=["default", "fixed-beta", "own-critic", "authors"],
+    "robot, target, options",
+    [
+        ("halfcheetah", "halfcheetah/damping/T1", []),
+        ("halfcheetah", "halfcheetah/reward/T1", ["loss.beta=0.5", "loss.advantage=q"]),
+        ("halfcheetah", "halfcheetah/damping/T2", ["loss.source_critic=own"]),
+        ("halfcheetah", "halfcheetah/damping/T3", ["preset=authors", "loss.beta_reduction=sample"]),
+        ("ant", "ant/legs/T3", []),
+        ("humanoid", "humanoid/body/T4", []),
+    ],
 )
-def test_apt_runs_from_a_source_checkpoint(sac_run, tmp_path, options):
-    run_dir, _ = sac_run
+def test_apt_runs_from_a_source_checkpoint(sac_runs, tmp_path, robot, target, options):
+    source = sac_runs[robot][0] / "checkpoint.pt"
+    overrides = [f"task={target}", f"source={source}", *options]
     if "preset=authors" in options:
-        options = [*options, "collector.init_random_frames=100"]
-    stdout = run_script("apt.py", tmp_path, f"source={run_dir / 'checkpoint.pt'}", *options)
+        overrides.append("collector.init_random_frames=100")
+    stdout = run_script("apt.py", tmp_path, *overrides).stdout
     rows = read_metrics(tmp_path)
     assert int(rows[-1]["frames"]) == 300
     assert float(rows[-1]["beta"]) > 0
     assert "mean_beta" in stdout
 
 
-def test_apt_refuses_a_mismatched_source(tmp_path):
-    bad = tmp_path / "bad.pt"
-    bad.write_bytes(b"not a checkpoint")
-    cmd = [sys.executable, str(ROOT / "trainers" / "apt.py"), *TINY, f"source={bad}",
-           f"hydra.run.dir={tmp_path / 'run'}"]
-    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+def test_apt_refuses_a_source_of_another_robot(sac_runs, tmp_path):
+    source = sac_runs["ant"][0] / "checkpoint.pt"
+    done = run_script("apt.py", tmp_path, f"source={source}", check=False)
     assert done.returncode != 0
+    assert "observation_shape is [27] in the checkpoint but [17] in the env" in done.stderr
+
+
+def load_script(name: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "trainers" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("task", list_tasks())
+def test_both_configs_accept_every_task(sac_runs, task):
+    robot = task.split("/")[0]
+    apt = load_script("apt")
+    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
+        sac_cfg = compose("sac", [f"task={task}", *TINY])
+        apt_cfg = compose("apt", [f"task={task}", f"source={sac_runs[robot][0]}/checkpoint.pt",
+                                  *TINY])
+    assert sac_cfg.task == apt_cfg.task == task
+    env = make_env(apt_cfg.task)
+    loss, actor = apt.build_apt_loss(apt_cfg, env)
+    assert loss.source_actor_network is not None and actor is not None
+
+
+def test_missing_shipped_source_is_a_clear_error(tmp_path, monkeypatch):
+    apt = load_script("apt")
+    monkeypatch.setattr(apt, "CHECKPOINTS", tmp_path)
+    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
+        cfg = compose("apt", ["task=humanoid/body/T1"])
+    with pytest.raises(FileNotFoundError, match="trainers/sac.py task=humanoid"):
+        apt.source_checkpoint(cfg)

@@ -1,61 +1,213 @@
-"""Named tasks and the JointDamping transform."""
+"""The 20 named tasks and the transforms behind them (paper table `table:exp`)."""
 
 from __future__ import annotations
 
+import math
+
+import mujoco
 import numpy as np
 import pytest
 import torch
-from torchrl.envs import Compose, DoubleToFloat, GymEnv, TransformedEnv
+from torchrl.envs import Compose, DoubleToFloat, EnvCreator, GymEnv, SerialEnv, TransformedEnv
 from torchrl.envs.utils import check_env_specs
 
 from aptrl_torchrl import list_tasks, make_env
-from aptrl_torchrl.tasks import HALFCHEETAH_DAMPING
-from aptrl_torchrl.transforms import JointDamping
+from aptrl_torchrl.tasks import (
+    ANT_LEGS,
+    HALFCHEETAH_DAMPING,
+    HALFCHEETAH_FORWARD_WEIGHT,
+    HALFCHEETAH_JOINTS,
+    HUMANOID_ROWS,
+    LEVELS,
+    get_task,
+)
+from aptrl_torchrl.transforms import BodyGeometry, GeomEdit, JointDamping, RewardWeights
+
+FAMILIES = ("halfcheetah/damping", "halfcheetah/reward", "ant/legs", "humanoid/body")
 
 
-def model_of(env):
-    return env.base_env._env.unwrapped.model
+def mujoco_env(env):
+    return env.base_env._env.unwrapped
 
 
-@pytest.mark.parametrize("level", list(HALFCHEETAH_DAMPING))
-def test_damping_task_carries_the_table_values(level):
-    env = make_env(f"halfcheetah/damping/{level}", seed=0)
+def built(task: str, **kwargs):
+    env = make_env(task, seed=0, **kwargs)
     env.reset()
-    np.testing.assert_allclose(model_of(env).dof_damping[3:], HALFCHEETAH_DAMPING[level])
-    rollout = env.rollout(50, break_when_any_done=False)
-    env.reset()  # the edit survives resets
-    np.testing.assert_allclose(model_of(env).dof_damping[3:], HALFCHEETAH_DAMPING[level])
+    return env, mujoco_env(env).model
+
+
+def geom(model, name: str) -> int:
+    return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
+
+
+def capsule_length(model, name: str) -> float:
+    return 2 * float(model.geom_size[geom(model, name), 1])
+
+
+def test_exactly_the_twenty_names():
+    assert list_tasks() == [f"{f}/{level}" for f in FAMILIES for level in LEVELS]
+
+
+def measured_values(task: str, model) -> dict[str, float]:
+    """Each table value of `task`, read back from the compiled model."""
+    if task.startswith("halfcheetah/damping"):
+        jid = {
+            n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in HALFCHEETAH_JOINTS
+        }
+        return {
+            f"{n} damping": float(model.dof_damping[model.jnt_dofadr[j]]) for n, j in jid.items()
+        }
+    if task.startswith("ant"):
+        values = {}
+        for leg, (upper, lower) in ANT_LEGS.items():  # diagonal legs: per-axis = length / sqrt 2
+            values[f"{leg} upper length"] = capsule_length(model, upper) / math.sqrt(2)
+            values[f"{leg} lower length"] = capsule_length(model, lower) / math.sqrt(2)
+        return values
+    values = {}
+    for row, name, what, source in HUMANOID_ROWS:
+        if what == "length":  # scaled by value / source; the arms' true source length is 0.2771
+            true_source = 0.16 * math.sqrt(3) if "arm" in row else source
+            values[row] = capsule_length(model, name) * source / true_source
+        else:
+            values[row] = float(model.geom_size[geom(model, name), 0])
+    return values
+
+
+@pytest.mark.parametrize("task", [t for t in list_tasks() if "reward" not in t])
+def test_compiled_model_carries_every_table_value(task):
+    env, model = built(task)
+    expected = get_task(task).values
+    measured = measured_values(task, model)
+    assert measured.keys() == expected.keys()
+    for key, value in expected.items():
+        assert measured[key] == pytest.approx(value, abs=1e-6), key
+
+
+@pytest.mark.parametrize("level", LEVELS)
+def test_reward_task_weights_the_forward_term(level):
+    env = make_env(f"halfcheetah/reward/{level}", seed=0)
+    rollout = env.rollout(100, break_when_any_done=False)
+    nxt = rollout["next"]
+    weight = HALFCHEETAH_FORWARD_WEIGHT[level]
+    torch.testing.assert_close(
+        nxt["reward"].squeeze(-1),
+        weight * nxt["reward_forward"] + nxt["reward_ctrl"],
+        rtol=0,
+        atol=1e-5,
+    )
+
+
+def test_reward_source_is_the_envs_own_reward():
+    """Weights (1, 1) reproduce gymnasium's reward, step by step under the same actions."""
+    ours, plain = make_env("halfcheetah/reward/source"), make_env("halfcheetah/damping/source")
+    td_ours, td_plain = ours.reset(seed=3), plain.reset(seed=3)
+    torch.testing.assert_close(td_ours["observation"], td_plain["observation"])
+    for action in torch.rand(20, 6) * 2 - 1:
+        td_ours = ours.step(td_ours.set("action", action))
+        td_plain = plain.step(td_plain.set("action", action))
+        torch.testing.assert_close(td_ours["next", "reward"], td_plain["next", "reward"])
+        td_ours, td_plain = td_ours["next"].clone(), td_plain["next"].clone()
+
+
+@pytest.mark.parametrize(
+    "task", [t for t in list_tasks() if t.split("/")[0] in ("ant", "humanoid")]
+)
+def test_masses_follow_the_geometry(task):
+    """The body of every geom whose size changed has a new mass; the others keep theirs."""
+    _, source = built(task.rsplit("/", 1)[0] + "/source")
+    _, target = built(task)
+    resized = {
+        int(source.geom_bodyid[g])
+        for g in range(source.ngeom)
+        if not np.allclose(source.geom_size[g], target.geom_size[g])
+    }
+    changed = {
+        b for b in range(source.nbody) if not np.isclose(source.body_mass[b], target.body_mass[b])
+    }
+    assert changed == resized and (resized or task.endswith("source"))
+    if task == "humanoid/body/T4":
+        assert source.body_mass.sum() == pytest.approx(42.12, abs=0.01)
+        assert target.body_mass.sum() == pytest.approx(31.01, abs=0.01)
+
+
+def test_humanoid_shin_reading():
+    _, carried = built("humanoid/body/T1")
+    _, literal = built("humanoid/body/T1", geometry="literal")
+    foot = mujoco.mj_name2id(carried, mujoco.mjtObj.mjOBJ_BODY, "right_foot")
+    assert carried.body_pos[foot, 2] == pytest.approx(-0.45 + 0.25)
+    assert literal.body_pos[foot, 2] == pytest.approx(-0.45)
+    for model in (carried, literal):
+        assert capsule_length(model, "right_shin1") == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("task", list_tasks())
+def test_thousand_random_steps_without_nan(task):
+    env = make_env(task, seed=0)
+    rollout = env.rollout(1000, break_when_any_done=False)
     assert torch.isfinite(rollout["next", "observation"]).all()
+    assert torch.isfinite(rollout["next", "reward"]).all()
 
 
-def test_damping_task_passes_check_env_specs():
-    check_env_specs(make_env("halfcheetah/damping/T4", seed=0))
+@pytest.mark.parametrize("family", FAMILIES)
+def test_check_env_specs(family):
+    check_env_specs(make_env(f"{family}/T4", seed=0))
 
 
-def test_damping_changes_the_dynamics():
-    """From the same state and action, higher damping gives a different next state."""
-    gaps = []
-    for level in ("source", "T1", "T4"):
-        env = make_env(f"halfcheetah/damping/{level}", seed=0)
+def one_step_gaps(family: str) -> dict[str, float]:
+    """|s'_target - s'_source| from the source's initial state, one fixed action."""
+    nexts = {}
+    for level in LEVELS:
+        env = make_env(f"{family}/{level}", seed=0)
         td = env.reset()
-        gym_env = env.base_env._env.unwrapped
-        gym_env.set_state(gym_env.init_qpos, gym_env.init_qvel + 1.0)
-        td["action"] = torch.full((6,), 0.5)
-        gaps.append(env.step(td)["next", "observation"])
-    assert (gaps[0] - gaps[1]).norm() > 1e-3
-    assert (gaps[0] - gaps[2]).norm() > (gaps[0] - gaps[1]).norm()
+        gym_env = mujoco_env(env)
+        gym_env.set_state(gym_env.init_qpos, gym_env.init_qvel + 0.5)
+        td["action"] = env.action_spec.space.high * 0.5
+        nexts[level] = env.step(td)["next", "observation"]
+    return {lvl: (nexts[lvl] - nexts["source"]).norm().item() for lvl in LEVELS[1:]}
+
+
+@pytest.mark.parametrize("family", ["halfcheetah/damping", "ant/legs", "humanoid/body"])
+def test_targets_change_the_dynamics(family):
+    gaps = one_step_gaps(family)
+    assert all(g > 1e-4 for g in gaps.values()), gaps
+    if family == "halfcheetah/damping":
+        assert gaps["T1"] < gaps["T2"] < gaps["T3"] < gaps["T4"], gaps
+
+
+def test_edits_reach_the_workers_of_a_batched_env():
+    env = SerialEnv(2, EnvCreator(lambda: make_env("ant/legs/T1")))
+    env.reset()
+    env.rollout(5)
+    assert env.batch_size == (2,)
+    damped = SerialEnv(2, EnvCreator(lambda: make_env("halfcheetah/damping/T4")))
+    damped.reset()
+    for worker in damped._envs:
+        np.testing.assert_allclose(
+            mujoco_env(worker).model.dof_damping[3:], HALFCHEETAH_DAMPING["T4"]
+        )
 
 
 def test_unknown_task_lists_valid_ones():
     with pytest.raises(ValueError, match="halfcheetah/damping/T1"):
         make_env("halfcheetah/damping/T9")
-    assert "halfcheetah/damping/source" in list_tasks()
+    with pytest.raises(ValueError, match="carry"):
+        make_env("humanoid/body/T1", geometry="stretched")
 
 
-def test_bad_joint_and_negative_damping():
+def test_bad_transform_input():
     with pytest.raises(ValueError, match="must be >= 0"):
         JointDamping({"bthigh": -1.0})
-    env = TransformedEnv(GymEnv("HalfCheetah-v5"), Compose(JointDamping({"knee": 1.0}),
-                                                           DoubleToFloat()))
+    with pytest.raises(ValueError, match="> 0"):
+        GeomEdit(radius=-0.1)
+    with pytest.raises(ValueError, match="> 0"):
+        GeomEdit(length_scale=float("nan"))
+    with pytest.raises(ValueError, match="finite"):
+        RewardWeights(forward=float("inf"))
+    env = TransformedEnv(
+        GymEnv("HalfCheetah-v5"), Compose(JointDamping({"knee": 1.0}), DoubleToFloat())
+    )
     with pytest.raises(ValueError, match="bthigh"):
+        env.reset()
+    env = TransformedEnv(GymEnv("Ant-v5"), BodyGeometry({"femur": GeomEdit(radius=0.1)}))
+    with pytest.raises(ValueError, match="left_ankle_geom"):
         env.reset()

@@ -20,8 +20,26 @@ from aptrl_torchrl.trainers.off_policy import (
 DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
 
 
+CHECKPOINTS = Path(__file__).resolve().parents[1] / "checkpoints"
+
+
+def source_checkpoint(cfg: DictConfig) -> Path:
+    """`cfg.source`, or the shipped source of the task's robot (halfcheetah, ant, ...)."""
+    if cfg.source is not None:
+        return Path(hydra.utils.to_absolute_path(cfg.source))
+    robot = cfg.task.split("/")[0]
+    path = CHECKPOINTS / f"{robot}_source.pt"
+    if not path.exists():
+        shipped = sorted(p.name for p in CHECKPOINTS.glob("*_source.pt"))
+        raise FileNotFoundError(
+            f"No shipped {robot} source ({path.name}; shipped: {shipped}). Train one with "
+            f"`python trainers/sac.py task={robot}/.../source` and pass source=<run>/checkpoint.pt."
+        )
+    return path
+
+
 def build_apt_loss(cfg: DictConfig, env):
-    source_path = Path(hydra.utils.to_absolute_path(cfg.source))
+    source_path = source_checkpoint(cfg)
     source_actor, info = load_source(source_path, env)
     actor, critic = make_actor_critic(env, list(cfg.model.hidden))
     options = {

@@ -189,8 +189,9 @@ class APTLoss(SACLoss):
 
     def _sample(self, actor, params, tensordict: TensorDictBase):
         """A reparametrised action of `actor` (with `params`), its log-prob and distribution."""
-        with set_exploration_type(ExplorationType.RANDOM), params.to_module(
-            actor, preserve_module_state=False
+        with (
+            set_exploration_type(ExplorationType.RANDOM),
+            params.to_module(actor, preserve_module_state=False),
         ):
             dist = actor.get_dist(tensordict)
             action, log_prob = compute_rsample_log_prob(dist)
@@ -245,10 +246,11 @@ class APTLoss(SACLoss):
     def _source_qvalue_loss(self, tensordict: TensorDictBase) -> Tensor:
         """SAC's critic loss for the source's own critic, bootstrapped with mu_psi."""
         with torch.no_grad():
-            with set_exploration_type(
-                ExplorationType.RANDOM
-            ), self.source_actor_network_params.to_module(
-                self.source_actor_network, preserve_module_state=False
+            with (
+                set_exploration_type(ExplorationType.RANDOM),
+                self.source_actor_network_params.to_module(
+                    self.source_actor_network, preserve_module_state=False
+                ),
             ):
                 next_td = tensordict.get("next").copy()
                 next_action, next_log_prob = compute_rsample_log_prob(

@@ -87,11 +87,13 @@ class EvaluationHook(TrainerHookBase):
         interval: int,
         episodes: int,
         seed: int,
+        max_steps: int = 1000,
         extra: Callable[[], dict[str, float]] | None = None,
         on_eval: Callable[[dict[str, float]], None] | None = None,
     ) -> None:
         self.env, self.policy, self.table = env, policy, table
         self.interval, self.episodes, self.seed = interval, episodes, seed
+        self.max_steps = max_steps
         self.extra = extra or dict
         self.on_eval = on_eval
         self.next_eval = 0
@@ -100,7 +102,9 @@ class EvaluationHook(TrainerHookBase):
         self.first_row: dict[str, float] | None = None
 
     def evaluate(self, trainer: Trainer) -> dict[str, float]:
-        returns = torch.tensor(evaluate_policy(self.env, self.policy, self.episodes, self.seed))
+        returns = torch.tensor(
+            evaluate_policy(self.env, self.policy, self.episodes, self.seed, self.max_steps)
+        )
         row = {
             "frames": trainer.collected_frames,
             "updates": trainer._optim_count,

@@ -155,6 +155,7 @@ def run_training(
         interval=cfg.eval.interval,
         episodes=cfg.eval.episodes,
         seed=cfg.eval.seed,
+        max_steps=cfg.eval.max_steps,
         extra=tracker.pop,
         on_eval=save,
     )

@@ -27,10 +27,9 @@ class JointDamping(MujocoModelTransform):
                 raise ValueError(f"Damping of joint {joint!r} must be >= 0, got {value}.")
         self.damping = dict(damping)
 
-    def edit_model(self, model: Any) -> None:
-        names = [
-            mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)
-        ]
+    def edit(self, mujoco_env: Any) -> None:
+        model = mujoco_env.model
+        names = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, i) for i in range(model.njnt)]
         for joint, value in self.damping.items():
             if joint not in names:
                 raise ValueError(f"Unknown joint {joint!r}; the model's joints are {names}.")

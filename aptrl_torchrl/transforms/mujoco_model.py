@@ -10,18 +10,19 @@ from __future__ import annotations
 
 from typing import Any
 
+import mujoco
 from tensordict import TensorDictBase
 from torchrl.envs import Transform
 
 
 class MujocoModelTransform(Transform):
-    """Base class: subclasses implement `edit_model(model)` on a compiled `mujoco.MjModel`."""
+    """Base class: subclasses implement `edit(mujoco_env)`, editing or replacing its model."""
 
     def __init__(self) -> None:
         super().__init__(in_keys=[], out_keys=[])
         self._edited_model_id: int | None = None
 
-    def edit_model(self, model: Any) -> None:
+    def edit(self, mujoco_env: Any) -> None:
         raise NotImplementedError
 
     @property
@@ -41,10 +42,10 @@ class MujocoModelTransform(Transform):
 
     def apply(self) -> None:
         """Edit the wrapped model now, once per model object."""
-        model = self.mujoco_env.model
-        if self._edited_model_id != id(model):
-            self.edit_model(model)
-            self._edited_model_id = id(model)
+        mujoco_env = self.mujoco_env
+        if self._edited_model_id != id(mujoco_env.model):
+            self.edit(mujoco_env)
+            self._edited_model_id = id(mujoco_env.model)
 
     def _reset_env_preprocess(self, tensordict: TensorDictBase | None) -> TensorDictBase | None:
         self.apply()
@@ -57,3 +58,23 @@ class MujocoModelTransform(Transform):
         self, tensordict: TensorDictBase, tensordict_reset: TensorDictBase
     ) -> TensorDictBase:
         return tensordict_reset
+
+
+def swap_model(mujoco_env: Any, model: Any) -> None:
+    """Install a recompiled `MjModel` in a live gymnasium `MujocoEnv`.
+
+    Refreshes `model`, `data`, `init_qpos`/`init_qvel` (the reset distribution's centre)
+    and the renderer, which re-creates its viewers from the new model on the next render.
+    """
+    old = mujoco_env.model
+    model.vis.global_.offwidth = old.vis.global_.offwidth
+    model.vis.global_.offheight = old.vis.global_.offheight
+    data = mujoco.MjData(model)
+    mujoco_env.model, mujoco_env.data = model, data
+    mujoco_env.init_qpos = data.qpos.ravel().copy()
+    mujoco_env.init_qvel = data.qvel.ravel().copy()
+    renderer = getattr(mujoco_env, "mujoco_renderer", None)
+    if renderer is not None:
+        renderer.close()
+        renderer._viewers, renderer.viewer = {}, None
+        renderer.model, renderer.data = model, data

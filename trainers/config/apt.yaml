@@ -6,7 +6,7 @@ defaults:
   - _self_
 
 task: halfcheetah/damping/T1
-source: checkpoints/halfcheetah_source.pt   # trained by trainers/sac.py, see README
+source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt of the task
 
 loss:
   beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)

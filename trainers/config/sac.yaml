@@ -34,6 +34,7 @@ eval:
   interval: 5000        # frames between evaluations (deterministic policy)
   episodes: 5
   seed: 1000            # episode i of every evaluation uses seed + i
+  max_steps: 1000       # episode length cap of evaluation rollouts
 wandb:
   mode: offline         # offline | online | disabled
   project: aptrl-torchrl
