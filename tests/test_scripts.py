@@ -33,9 +33,7 @@ SOURCES = {
 
 def run_script(name: str, run_dir: Path, *overrides: str, check: bool = True):
     cmd = [sys.executable, str(ROOT / "trainers" / name), *TINY, f"hydra.run.dir={run_dir}"]
-    done = subprocess.run(
-        [*cmd, *overrides], cwd=ROOT, capture_output=True, text=True, timeout=300
-    )
+    done = subprocess.run([*cmd, *overrides], cwd=ROOT, capture_output=True, text=True, timeout=300)
     if check:
         assert done.returncode == 0, done.stderr[-3000:]
     return done
@@ -112,8 +110,9 @@ def test_both_configs_accept_every_task(sac_runs, task):
     apt = load_script("apt")
     with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
         sac_cfg = compose("sac", [f"task={task}", *TINY])
-        apt_cfg = compose("apt", [f"task={task}", f"source={sac_runs[robot][0]}/checkpoint.pt",
-                                  *TINY])
+        apt_cfg = compose(
+            "apt", [f"task={task}", f"source={sac_runs[robot][0]}/checkpoint.pt", *TINY]
+        )
     assert sac_cfg.task == apt_cfg.task == task
     env = make_env(apt_cfg.task)
     loss, actor = apt.build_apt_loss(apt_cfg, env)

@@ -11,11 +11,15 @@ from omegaconf import DictConfig
 from aptrl_torchrl.checkpoint import build_critic, load_qvalue_params, load_source
 from aptrl_torchrl.objectives import APTLoss
 from aptrl_torchrl.trainers.off_policy import (
+    Learner,
+    build_learner,
+    build_sac_loss,
     format_summary,
     make_actor_critic,
     run_training,
     sac_loss_kwargs,
 )
+from aptrl_torchrl.trainers.relative_transfer import RelativeTransferHook
 
 DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
 
@@ -59,14 +63,39 @@ def build_apt_loss(cfg: DictConfig, env):
     return loss, actor
 
 
+def relative_transfer_hooks(cfg: DictConfig, run_dir: Path):
+    """The tau hook: reference mode with `baseline=`, else live unless `tau.mode=off`."""
+    options = {k: cfg.tau[k] for k in ("threshold", "last_k", "tolerance")}
+
+    def hooks(learner: Learner) -> list[RelativeTransferHook]:
+        if cfg.baseline is not None:
+            baseline = Path(hydra.utils.to_absolute_path(cfg.baseline))
+            return [
+                RelativeTransferHook.reference(learner.evaluation, baseline, run_dir, **options)
+            ]
+        if cfg.tau.mode == "off":
+            return []
+        if cfg.tau.mode != "live":
+            raise ValueError(f"tau.mode must be live or off, got {cfg.tau.mode!r}.")
+        seed = cfg.seed + 1000 if cfg.tau.scratch_seed is None else cfg.tau.scratch_seed
+        scratch = build_learner(
+            cfg, run_dir / "scratch", lambda env: build_sac_loss(cfg, env), "sac", seed=seed
+        )
+        return [RelativeTransferHook.live(learner.evaluation, scratch, run_dir, **options)]
+
+    return hooks
+
+
 @hydra.main(config_path="config", config_name="apt", version_base=None)
 def main(cfg: DictConfig) -> None:
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
     result = run_training(
         cfg,
-        Path(HydraConfig.get().runtime.output_dir),
+        run_dir,
         lambda env: build_apt_loss(cfg, env),
         "apt",
         tracked_scalars=DIAGNOSTICS,
+        extra_hooks=relative_transfer_hooks(cfg, run_dir),
     )
     print(("Interrupted. " if result.interrupted else "") + f"Run folder: {result.run_dir}")
     print(format_summary(result.summary))

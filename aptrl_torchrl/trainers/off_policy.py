@@ -8,6 +8,7 @@ run (Ctrl-C) still writes its checkpoint and summary.
 
 from __future__ import annotations
 
+import json
 import math
 import time
 from collections.abc import Callable
@@ -22,7 +23,8 @@ from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.envs import EnvBase
 from torchrl.modules import ProbabilisticActor
 from torchrl.objectives import SACLoss, SoftUpdate
-from torchrl.trainers import Trainer
+from torchrl.record.loggers import Logger
+from torchrl.trainers import Trainer, TrainerHookBase
 
 from ..checkpoint import save_checkpoint
 from ..models import make_actor, make_critic
@@ -71,31 +73,44 @@ def make_optimizer(
     )
 
 
+def build_sac_loss(cfg: DictConfig, env: EnvBase) -> tuple[SACLoss, ProbabilisticActor]:
+    """Scratch SAC: fresh actor and twin critic of `cfg.model.hidden` widths."""
+    actor, critic = make_actor_critic(env, list(cfg.model.hidden))
+    return SACLoss(actor, critic, **sac_loss_kwargs(cfg.loss, env)), actor
+
+
 @dataclass
-class RunResult:
-    run_dir: Path
-    rows: list[dict[str, float]]
-    summary: dict[str, Any] = field(default_factory=dict)
-    interrupted: bool = False
+class Learner:
+    """Everything one off-policy run owns: env, loss, buffer, trainer and its evaluation."""
+
+    trainer: Trainer
+    loss: SACLoss
+    actor: ProbabilisticActor
+    env: EnvBase
+    buffer: TensorDictReplayBuffer
+    optimizer: torch.optim.Optimizer
+    evaluation: EvaluationHook
+    tracker: ScalarTracker
 
 
-def run_training(
+def build_learner(
     cfg: DictConfig,
     run_dir: Path,
     build_loss: Callable[[EnvBase], tuple[SACLoss, ProbabilisticActor]],
     algorithm: str,
     tracked_scalars: tuple[str, ...] = (),
-    configure_trainer: Callable[[Trainer, EvaluationHook], None] | None = None,
-) -> RunResult:
-    """Train `build_loss(env)`'s loss on `cfg.task`; return the eval rows and a summary."""
-    run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    torch.manual_seed(cfg.seed)
-    torch.set_num_threads(cfg.threads)
-    config = OmegaConf.to_container(cfg, resolve=True)
-    OmegaConf.save(cfg, run_dir / "config.yaml", resolve=True)
+    logger: Logger | None = None,
+    seed: int | None = None,
+) -> Learner:
+    """A `torchrl.trainers.Trainer` with the replay, target-update and evaluation hooks.
 
-    env = make_env(cfg.task, seed=cfg.seed)
+    The training seed is `seed` (default `cfg.seed`); evaluation uses `cfg.eval.seed`.
+    Each evaluation overwrites `run_dir/checkpoint.pt` and appends to `run_dir/metrics.csv`.
+    """
+    seed = cfg.seed if seed is None else seed
+    run_dir.mkdir(parents=True, exist_ok=True)
+    torch.manual_seed(seed)
+    env = make_env(cfg.task, seed=seed)
     eval_env = make_env(cfg.task, seed=cfg.eval.seed)
     loss, actor = build_loss(env)
     loss.make_value_estimator(gamma=cfg.loss.gamma)
@@ -116,9 +131,6 @@ def run_training(
     buffer = TensorDictReplayBuffer(
         storage=LazyTensorStorage(cfg.buffer.size), batch_size=cfg.buffer.batch_size
     )
-    logger = make_logger(
-        run_dir, f"{algorithm}-{cfg.task}-s{cfg.seed}", config, cfg.wandb.mode, cfg.wandb.project
-    )
     trainer = Trainer(
         collector=collector,
         total_frames=cfg.collector.total_frames,
@@ -128,7 +140,7 @@ def run_training(
         optimizer=optimizer,
         logger=logger,
         clip_grad_norm=False,
-        progress_bar=cfg.progress_bar,
+        progress_bar=cfg.progress_bar and logger is not None,
         log_interval=cfg.log_interval,
     )
     ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
@@ -136,6 +148,7 @@ def run_training(
     tracker = ScalarTracker(list(tracked_scalars))
     tracker.register(trainer)
 
+    config = OmegaConf.to_container(cfg, resolve=True)
     signature = {"task": cfg.task, "hidden": list(cfg.model.hidden), "config": config}
 
     def save(row: dict[str, float]) -> None:
@@ -144,7 +157,7 @@ def run_training(
             actor=actor,
             qvalue_params=loss.qvalue_network_params,
             env=env,
-            metadata={"algorithm": algorithm, "seed": cfg.seed, **row},
+            metadata={"algorithm": algorithm, "seed": seed, **row},
             **signature,
         )
 
@@ -159,9 +172,44 @@ def run_training(
         extra=tracker.pop,
         on_eval=save,
     )
+    return Learner(trainer, loss, actor, env, buffer, optimizer, evaluation, tracker)
+
+
+@dataclass
+class RunResult:
+    run_dir: Path
+    rows: list[dict[str, float]]
+    summary: dict[str, Any] = field(default_factory=dict)
+    interrupted: bool = False
+
+
+def run_training(
+    cfg: DictConfig,
+    run_dir: Path,
+    build_loss: Callable[[EnvBase], tuple[SACLoss, ProbabilisticActor]],
+    algorithm: str,
+    tracked_scalars: tuple[str, ...] = (),
+    extra_hooks: Callable[[Learner], list[TrainerHookBase]] | None = None,
+) -> RunResult:
+    """Train `build_loss(env)`'s loss on `cfg.task`; return the eval rows and a summary.
+
+    `extra_hooks(learner)` returns further hooks (e.g. `RelativeTransferHook`), registered
+    after the evaluation hook; a hook with a `summary()` method adds to the run's summary.
+    """
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    torch.set_num_threads(cfg.threads)
+    config = OmegaConf.to_container(cfg, resolve=True)
+    OmegaConf.save(cfg, run_dir / "config.yaml", resolve=True)
+    logger = make_logger(
+        run_dir, f"{algorithm}-{cfg.task}-s{cfg.seed}", config, cfg.wandb.mode, cfg.wandb.project
+    )
+    learner = build_learner(cfg, run_dir, build_loss, algorithm, tracked_scalars, logger)
+    trainer, evaluation = learner.trainer, learner.evaluation
     evaluation.register(trainer)
-    if configure_trainer is not None:
-        configure_trainer(trainer, evaluation)
+    hooks = extra_hooks(learner) if extra_hooks is not None else []
+    for hook in hooks:
+        hook.register(trainer)
 
     start = time.perf_counter()
     interrupted = False
@@ -171,11 +219,16 @@ def run_training(
         interrupted = True
     if evaluation.last_row is None or evaluation.last_row["frames"] < trainer.collected_frames:
         evaluation.evaluate(trainer)
+        for hook in hooks:
+            hook(None)
     wall = time.perf_counter() - start
     rows = evaluation.table.rows()
     summary = summarize(rows, wall, algorithm, cfg.task, cfg.seed, tracked_scalars)
+    for hook in hooks:
+        summary.update(getattr(hook, "summary", dict)())
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
     logger.close()
-    collector.shutdown()
+    trainer.collector.shutdown()
     return RunResult(run_dir, rows, summary, interrupted)
 
 

@@ -17,11 +17,19 @@ loss:
   source_critic: shared   # shared (paper) | own (authors' code)
 optim:
   source_lr: 3.0e-4       # alpha_S of Algorithm 1
+tau:                      # relative transfer performance against scratch SAC
+  mode: live              # live (scratch SAC in lockstep) | off; `baseline=` selects reference
+  scratch_seed: null      # training seed of the scratch learner; null: seed + 1000
+  threshold: null         # return threshold of n_threshold; null: not computed live
+  last_k: 5               # n_asymptote: the asymptote is the mean of the last k evals
+  tolerance: 0.05         # n_asymptote: relative band below the asymptote
+baseline: null            # a finished scratch-SAC run folder: tau in reference mode
+
 collector:
-  total_frames: 20000     # `make run`: about 12 minutes on 2 CPU cores
+  total_frames: 15000     # `make run`: APT and scratch SAC, about 12 minutes on 2 CPU cores
   init_random_frames: 5000
 eval:
-  interval: 2000
+  interval: 2500
 
 hydra:
   run:
