@@ -70,12 +70,12 @@ def test_sac_writes_a_run_folder(sac_runs):
 @pytest.mark.parametrize(
     "robot, target, options",
     [
-        ("halfcheetah", "halfcheetah/damping/T1", []),
+        ("halfcheetah", "halfcheetah/damping/T1", []),  # tau live: scratch SAC in lockstep
         ("halfcheetah", "halfcheetah/reward/T1", ["loss.beta=0.5", "loss.advantage=q"]),
-        ("halfcheetah", "halfcheetah/damping/T2", ["loss.source_critic=own"]),
+        ("halfcheetah", "halfcheetah/damping/T2", ["loss.source_critic=own", "tau.mode=off"]),
         ("halfcheetah", "halfcheetah/damping/T3", ["preset=authors", "loss.beta_reduction=sample"]),
-        ("ant", "ant/legs/T3", []),
-        ("humanoid", "humanoid/body/T4", []),
+        ("ant", "ant/legs/T3", ["tau.mode=off"]),
+        ("humanoid", "humanoid/body/T4", ["tau.mode=off"]),
     ],
 )
 def test_apt_runs_from_a_source_checkpoint(sac_runs, tmp_path, robot, target, options):
@@ -88,6 +88,20 @@ def test_apt_runs_from_a_source_checkpoint(sac_runs, tmp_path, robot, target, op
     assert int(rows[-1]["frames"]) == 300
     assert float(rows[-1]["beta"]) > 0
     assert "mean_beta" in stdout
+    assert ("tau_return" in stdout) == ("tau.mode=off" not in options)
+    if "tau.mode=off" not in options:
+        scratch = read_metrics(tmp_path / "scratch")
+        assert [r["frames"] for r in scratch] == [r["frames"] for r in rows]
+        assert scratch[-1]["updates"] == rows[-1]["updates"]
+
+
+def test_apt_reference_mode_uses_a_finished_baseline(sac_runs, tmp_path):
+    run_dir = sac_runs["halfcheetah"][0]
+    source = run_dir / "checkpoint.pt"
+    stdout = run_script("apt.py", tmp_path, f"source={source}", f"baseline={run_dir}").stdout
+    assert "tau_return" in stdout
+    assert not (tmp_path / "scratch").exists()
+    assert len(read_metrics(tmp_path)) == len(read_metrics(run_dir))
 
 
 def test_apt_refuses_a_source_of_another_robot(sac_runs, tmp_path):

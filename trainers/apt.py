@@ -93,7 +93,7 @@ def main(cfg: DictConfig) -> None:
         cfg,
         run_dir,
         lambda env: build_apt_loss(cfg, env),
-        "apt",
+        "apt" if cfg.loss.beta == "advantage" else f"apt-beta{float(cfg.loss.beta):g}",
         tracked_scalars=DIAGNOSTICS,
         extra_hooks=relative_transfer_hooks(cfg, run_dir),
     )
