@@ -27,8 +27,17 @@ def test_tau_script_table_and_plot(tmp_path):
         make_run(tmp_path / "apt1", "apt", [0, 1500, 3000], [0, 25, 50]),
     ]
     plot = tmp_path / "tau.png"
-    cmd = [sys.executable, str(ROOT / "trainers" / "tau.py"), *map(str, runs), "--baseline",
-           str(base), "--plot", str(plot), "--threshold", "25"]
+    cmd = [
+        sys.executable,
+        str(ROOT / "trainers" / "tau.py"),
+        *map(str, runs),
+        "--baseline",
+        str(base),
+        "--plot",
+        str(plot),
+        "--threshold",
+        "25",
+    ]
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     apt_row = next(line for line in done.stdout.splitlines() if line.startswith("apt "))

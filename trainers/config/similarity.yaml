@@ -1,0 +1,19 @@
+# Task similarity of a family's four targets to its source (paper Algorithm `alg:task_sim`).
+family: halfcheetah-damping   # halfcheetah-damping | halfcheetah-reward | ant | humanoid
+transitions: 10000            # m random-policy transitions per task
+seed: 0
+threads: 1
+variant: text                 # text | pseudocode | model_gap | calibrated (all are printed)
+train:
+  epochs: 100
+  batch_size: 256
+  lr: 1.0e-3
+  patience: 5
+plot: similarity-${family}.png
+
+hydra:
+  run:
+    dir: .
+  output_subdir: null
+  job:
+    chdir: false
