@@ -29,15 +29,30 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import mujoco
 from torchrl.envs import Compose, DoubleToFloat, GymEnv, RewardSum, Transform, TransformedEnv
 
 from .transforms import BodyGeometry, GeomEdit, JointDamping, RewardWeights, read_reward_terms
 
 LEVELS = ("source", "T1", "T2", "T3", "T4")
+
+# half_cheetah.xml's `settotalmass` is deprecated in MuJoCo 4 and warns at every load, which
+# MuJoCo also appends to ./MUJOCO_LOG.TXT. Route MuJoCo warnings to `logging`, minus that one.
+_KNOWN_WARNING = "compiler attribute 'settotalmass' is deprecated"
+
+
+def _mujoco_warning(message: str) -> None:
+    if _KNOWN_WARNING not in message:
+        logging.getLogger("mujoco").warning(message)
+
+
+if mujoco.get_mju_user_warning() is None:
+    mujoco.set_mju_user_warning(_mujoco_warning)
 
 HALFCHEETAH_JOINTS = ("bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot")
 HALFCHEETAH_DAMPING = dict(
