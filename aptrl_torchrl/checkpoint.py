@@ -20,6 +20,7 @@ from torchrl.modules import ProbabilisticActor, ValueOperator
 from .models import make_actor, make_critic
 
 FORMAT = "aptrl-torchrl/checkpoint-v1"
+SHIPPED = Path(__file__).resolve().parents[1] / "checkpoints"
 
 
 def env_signature(env: EnvBase) -> dict[str, Any]:
@@ -120,3 +121,18 @@ def build_critic(payload: dict[str, Any]) -> ValueOperator:
     """An (untrained) critic module of the checkpoint's architecture."""
     obs_size, action_size = payload["observation_shape"][-1], payload["action_shape"][-1]
     return make_critic(obs_size, action_size, payload["hidden"])
+
+
+def resolve_source(task: str, source: str | Path | None = None, shipped: Path = SHIPPED) -> Path:
+    """`source`, or the shipped `checkpoints/<robot>_source.pt` of the task's robot."""
+    if source is not None:
+        return Path(source)
+    robot = task.split("/")[0]
+    path = shipped / f"{robot}_source.pt"
+    if not path.exists():
+        names = sorted(p.name for p in shipped.glob("*_source.pt"))
+        raise FileNotFoundError(
+            f"No shipped {robot} source ({path.name}; shipped: {names}). Train one with "
+            f"`python trainers/sac.py task={robot}/.../source` and pass source=<run>/checkpoint.pt."
+        )
+    return path

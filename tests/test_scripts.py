@@ -12,6 +12,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from aptrl_torchrl import list_tasks, load_source, make_env
+from aptrl_torchrl.checkpoint import resolve_source
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = [
@@ -133,10 +134,9 @@ def test_both_configs_accept_every_task(sac_runs, task):
     assert loss.source_actor_network is not None and actor is not None
 
 
-def test_missing_shipped_source_is_a_clear_error(tmp_path, monkeypatch):
-    apt = load_script("apt")
-    monkeypatch.setattr(apt, "CHECKPOINTS", tmp_path)
-    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
-        cfg = compose("apt", ["task=humanoid/body/T1"])
+def test_missing_shipped_source_is_a_clear_error(tmp_path):
     with pytest.raises(FileNotFoundError, match="trainers/sac.py task=humanoid"):
-        apt.source_checkpoint(cfg)
+        resolve_source("humanoid/body/T1", shipped=tmp_path)
+    assert (
+        resolve_source("halfcheetah/damping/T1") == ROOT / "checkpoints" / "halfcheetah_source.pt"
+    )

@@ -8,7 +8,12 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from aptrl_torchrl.checkpoint import build_critic, load_qvalue_params, load_source
+from aptrl_torchrl.checkpoint import (
+    build_critic,
+    load_qvalue_params,
+    load_source,
+    resolve_source,
+)
 from aptrl_torchrl.objectives import APTLoss
 from aptrl_torchrl.trainers.off_policy import (
     Learner,
@@ -24,22 +29,10 @@ from aptrl_torchrl.trainers.relative_transfer import RelativeTransferHook
 DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
 
 
-CHECKPOINTS = Path(__file__).resolve().parents[1] / "checkpoints"
-
-
 def source_checkpoint(cfg: DictConfig) -> Path:
-    """`cfg.source`, or the shipped source of the task's robot (halfcheetah, ant, ...)."""
-    if cfg.source is not None:
-        return Path(hydra.utils.to_absolute_path(cfg.source))
-    robot = cfg.task.split("/")[0]
-    path = CHECKPOINTS / f"{robot}_source.pt"
-    if not path.exists():
-        shipped = sorted(p.name for p in CHECKPOINTS.glob("*_source.pt"))
-        raise FileNotFoundError(
-            f"No shipped {robot} source ({path.name}; shipped: {shipped}). Train one with "
-            f"`python trainers/sac.py task={robot}/.../source` and pass source=<run>/checkpoint.pt."
-        )
-    return path
+    """`cfg.source` (relative to the launch directory), or the task's shipped source."""
+    source = None if cfg.source is None else hydra.utils.to_absolute_path(cfg.source)
+    return resolve_source(cfg.task, source)
 
 
 def build_apt_loss(cfg: DictConfig, env):

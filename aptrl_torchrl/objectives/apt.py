@@ -80,7 +80,8 @@ class APTLoss(SACLoss):
         beta_reduction: ``"batch"``: one beta per gradient step, exp of the batch mean of
             A_S - A_T (the authors' code); ``"sample"``: a beta for each sample.
         beta_max: clamp of beta; the exponent is clamped at log(beta_max) before ``exp``.
-        sync_source: train mu_psi with J1(psi) (`loss_source_actor`) on the target batch.
+        sync_source: train mu_psi with J1(psi) (`loss_source_actor`) on the target batch,
+            with SAC's temperature alpha of the target actor.
         source_critic: ``"shared"``: J1(psi) uses the target critic Q_theta (the paper's J1);
             ``"own"``: the source keeps its own twin critic (`source_qvalue_network`, load its
             weights into `source_qvalue_network_params`), trained with SAC's critic loss on

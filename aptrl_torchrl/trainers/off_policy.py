@@ -26,8 +26,8 @@ from torchrl.objectives import SACLoss, SoftUpdate
 from torchrl.record.loggers import Logger
 from torchrl.trainers import Trainer, TrainerHookBase
 
-from ..checkpoint import save_checkpoint
-from ..models import make_actor, make_critic
+from ..checkpoint import build_critic, load_qvalue_params, load_source, save_checkpoint
+from ..models import actor_network_widths, make_actor, make_critic
 from ..tasks import make_env
 from .hooks import EvaluationHook, MetricsTable, ReplayBufferHook, ScalarTracker
 from .loggers import make_logger
@@ -77,6 +77,20 @@ def build_sac_loss(cfg: DictConfig, env: EnvBase) -> tuple[SACLoss, Probabilisti
     """Scratch SAC: fresh actor and twin critic of `cfg.model.hidden` widths."""
     actor, critic = make_actor_critic(env, list(cfg.model.hidden))
     return SACLoss(actor, critic, **sac_loss_kwargs(cfg.loss, env)), actor
+
+
+def build_source_sac_loss(
+    cfg: DictConfig, env: EnvBase, source: Path
+) -> tuple[SACLoss, ProbabilisticActor]:
+    """SAC whose actor and twin critic start exactly from a checkpoint (fine-tuning, zero-shot).
+
+    The checkpoint's architecture is used (not `cfg.model.hidden`); its specs must match `env`.
+    The target critic starts equal to the critic (`SoftUpdate` copies it).
+    """
+    actor, info = load_source(source, env)
+    loss = SACLoss(actor, build_critic(info), **sac_loss_kwargs(cfg.loss, env))
+    loss.qvalue_network_params.data.update_(load_qvalue_params(source))
+    return loss, actor
 
 
 @dataclass
@@ -149,7 +163,8 @@ def build_learner(
     tracker.register(trainer)
 
     config = OmegaConf.to_container(cfg, resolve=True)
-    signature = {"task": cfg.task, "hidden": list(cfg.model.hidden), "config": config}
+    hidden = actor_network_widths(actor)[1:-1]  # the actor's own widths (a source's may differ)
+    signature = {"task": cfg.task, "hidden": hidden, "config": config}
 
     def save(row: dict[str, float]) -> None:
         save_checkpoint(

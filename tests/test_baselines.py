@@ -1,0 +1,100 @@
+"""Fine-tuning and zero-shot baselines start from, and keep, the source's weights."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from torchrl.objectives import SACLoss, SoftUpdate
+
+from aptrl_torchrl import load_source, make_env, save_checkpoint
+from aptrl_torchrl.checkpoint import read_checkpoint
+from aptrl_torchrl.trainers.off_policy import build_source_sac_loss, make_actor_critic
+
+ROOT = Path(__file__).resolve().parents[1]
+TASK = "halfcheetah/damping/T2"
+
+
+@pytest.fixture(scope="module")
+def source(tmp_path_factory) -> Path:
+    env = make_env("halfcheetah/damping/source")
+    torch.manual_seed(7)
+    actor, critic = make_actor_critic(env, [32, 32])
+    loss = SACLoss(actor, critic, action_spec=env.action_spec)
+    path = tmp_path_factory.mktemp("source") / "checkpoint.pt"
+    save_checkpoint(
+        path,
+        actor=actor,
+        qvalue_params=loss.qvalue_network_params,
+        env=env,
+        task="halfcheetah/damping/source",
+        hidden=[32, 32],
+    )
+    return path
+
+
+def sac_cfg(*overrides: str):
+    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
+        return compose("finetune", [f"task={TASK}", *overrides])
+
+
+def test_finetuning_starts_from_exactly_the_source_weights(source):
+    env = make_env(TASK)
+    loss, actor = build_source_sac_loss(sac_cfg(), env, source)
+    SoftUpdate(loss, tau=0.005)
+    payload = read_checkpoint(source)
+    for key, value in payload["actor"].items():
+        torch.testing.assert_close(actor.state_dict()[key], value, rtol=0, atol=0)
+    for key, value in loss.qvalue_network_params.items(True, True):
+        stored = payload["qvalue"][".".join(key)]
+        torch.testing.assert_close(value.data, stored, rtol=0, atol=0)
+        torch.testing.assert_close(loss.target_qvalue_network_params[key], stored, rtol=0, atol=0)
+
+
+def run(script: str, run_dir: Path, source: Path):
+    cmd = [
+        sys.executable,
+        str(ROOT / "trainers" / script),
+        f"task={TASK}",
+        f"source={source}",
+        "collector.total_frames=200",
+        "eval.interval=100",
+        "eval.episodes=2",
+        "eval.max_steps=100",
+        "progress_bar=false",
+        "wandb.mode=disabled",
+        f"hydra.run.dir={run_dir}",
+    ]
+    if script == "finetune.py":
+        cmd.append("collector.init_random_frames=100")
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    with (run_dir / "metrics.csv").open() as f:
+        return list(csv.DictReader(f))
+
+
+def test_zero_shot_never_learns(source, tmp_path):
+    rows = run("zeroshot.py", tmp_path, source)
+    assert [int(r["frames"]) for r in rows] == [0, 100, 200]
+    assert all(int(r["updates"]) == 0 for r in rows)
+    assert len({r["eval_return"] for r in rows}) == 1  # same weights, same eval seeds
+    final, _ = load_source(tmp_path / "checkpoint.pt")
+    for key, value in read_checkpoint(source)["actor"].items():
+        torch.testing.assert_close(final.state_dict()[key], value, rtol=0, atol=0)
+
+
+def test_finetuning_moves_the_weights(source, tmp_path):
+    rows = run("finetune.py", tmp_path, source)
+    assert int(rows[-1]["updates"]) > 0
+    final, info = load_source(tmp_path / "checkpoint.pt")
+    assert info["metadata"]["algorithm"] == "finetune"
+    moved = [
+        not torch.equal(final.state_dict()[k], v)
+        for k, v in read_checkpoint(source)["actor"].items()
+    ]
+    assert any(moved)

@@ -1,0 +1,16 @@
+# Zero-shot baseline: the source policy acts in the target and is evaluated on the same
+# schedule as every run; no update ever happens (optim.utd = 0, no random warm-up).
+defaults:
+  - sac
+  - _self_
+
+task: halfcheetah/damping/T1
+source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt of the task
+optim:
+  utd: 0.0
+collector:
+  init_random_frames: 0
+
+hydra:
+  run:
+    dir: runs/zeroshot/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}

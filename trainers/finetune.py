@@ -1,0 +1,33 @@
+"""Fine-tuning baseline: `python trainers/finetune.py task=halfcheetah/damping/T2 source=...`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from aptrl_torchrl.checkpoint import resolve_source
+from aptrl_torchrl.trainers.off_policy import build_source_sac_loss, format_summary, run_training
+
+
+def run(cfg: DictConfig, algorithm: str) -> None:
+    """SAC on `cfg.task` from the source checkpoint; shared with `trainers/zeroshot.py`."""
+    source = None if cfg.source is None else hydra.utils.to_absolute_path(cfg.source)
+    path = resolve_source(cfg.task, source)
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    result = run_training(
+        cfg, run_dir, lambda env: build_source_sac_loss(cfg, env, path), algorithm
+    )
+    print(("Interrupted. " if result.interrupted else "") + f"Run folder: {result.run_dir}")
+    print(format_summary(result.summary))
+
+
+@hydra.main(config_path="config", config_name="finetune", version_base=None)
+def main(cfg: DictConfig) -> None:
+    run(cfg, "finetune")
+
+
+if __name__ == "__main__":
+    main()

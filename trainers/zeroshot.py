@@ -1,0 +1,21 @@
+"""Zero-shot baseline: the source policy on the target, evaluated like every run, never trained.
+
+python trainers/zeroshot.py task=halfcheetah/damping/T2 source=checkpoints/halfcheetah_source.pt
+"""
+
+from __future__ import annotations
+
+import hydra
+from finetune import run
+from omegaconf import DictConfig
+
+
+@hydra.main(config_path="config", config_name="zeroshot", version_base=None)
+def main(cfg: DictConfig) -> None:
+    if cfg.optim.utd != 0:
+        raise ValueError("Zero-shot transfer never updates: keep optim.utd=0.")
+    run(cfg, "zeroshot")
+
+
+if __name__ == "__main__":
+    main()
