@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import csv
 import importlib.util
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -140,3 +142,31 @@ def test_missing_shipped_source_is_a_clear_error(tmp_path):
     assert (
         resolve_source("halfcheetah/damping/T1") == ROOT / "checkpoints" / "halfcheetah_source.pt"
     )
+
+
+def test_sigterm_keeps_the_checkpoint_and_summary(tmp_path):
+    """An interrupted run (SIGTERM, as schedulers send) still writes what it learned."""
+    cmd = [
+        sys.executable,
+        str(ROOT / "trainers" / "sac.py"),
+        *TINY,
+        "collector.total_frames=1000000",
+        f"hydra.run.dir={tmp_path}",
+    ]
+    process = subprocess.Popen(
+        cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    deadline = time.monotonic() + 120
+    while len(read_metrics_or_empty(tmp_path)) < 2 and time.monotonic() < deadline:
+        time.sleep(0.5)
+    process.send_signal(signal.SIGTERM)
+    stdout, stderr = process.communicate(timeout=120)
+    assert process.returncode == 0, stderr[-3000:]
+    assert "Interrupted" in stdout
+    assert (tmp_path / "summary.json").is_file()
+    _, info = load_source(tmp_path / "checkpoint.pt")
+    assert info["metadata"]["frames"] >= 150
+
+
+def read_metrics_or_empty(run_dir: Path) -> list[dict[str, str]]:
+    return read_metrics(run_dir) if (run_dir / "metrics.csv").exists() else []

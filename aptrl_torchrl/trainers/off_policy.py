@@ -3,13 +3,14 @@
 `run_training` builds the env, collector, replay buffer, `torchrl.trainers.Trainer` and its
 hooks around a given SAC-family loss, trains, and leaves a run folder holding `config.yaml`,
 `metrics.csv` (frames, updates, eval returns), CSV/W&B logs and `checkpoint.pt`. An interrupted
-run (Ctrl-C) still writes its checkpoint and summary.
+run (Ctrl-C or SIGTERM) still writes its checkpoint and summary.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import signal
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -228,10 +229,13 @@ def run_training(
 
     start = time.perf_counter()
     interrupted = False
+    previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     try:
         trainer.train()
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep what was learned
         interrupted = True
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     if evaluation.last_row is None or evaluation.last_row["frames"] < trainer.collected_frames:
         evaluation.evaluate(trainer)
         for hook in hooks:
@@ -245,6 +249,10 @@ def run_training(
     logger.close()
     trainer.collector.shutdown()
     return RunResult(run_dir, rows, summary, interrupted)
+
+
+def _raise_keyboard_interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def summarize(
