@@ -21,12 +21,14 @@ from torchrl.trainers import ReplayBufferTrainer, Trainer, TrainerHookBase
 
 
 class ReplayBufferHook(ReplayBufferTrainer):
-    """Extends the buffer with every collected batch, warm-up included; samples for each update."""
+    """Extends the buffer with every collected batch, warm-up included; samples for each update.
+
+    Sampling is uniform, so no priority update is registered.
+    """
 
     def register(self, trainer: Trainer, name: str = "replay_buffer") -> None:
         trainer.register_op("batch_process", self.extend)
         trainer.register_op("process_optim_batch", self.sample)
-        trainer.register_op("post_loss", self.update_priority)
         trainer.register_module(name, self)
 
 

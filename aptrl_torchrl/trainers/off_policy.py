@@ -12,6 +12,7 @@ import json
 import math
 import signal
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -124,6 +125,8 @@ def build_learner(
     """
     seed = cfg.seed if seed is None else seed
     run_dir.mkdir(parents=True, exist_ok=True)
+    # torchrl 0.14 announces a future OptimizationStepper on every Trainer; nothing to act on.
+    warnings.filterwarnings("ignore", message=".*OptimizationStepper.*", category=FutureWarning)
     torch.manual_seed(seed)
     env = make_env(cfg.task, seed=seed)
     eval_env = make_env(cfg.task, seed=cfg.eval.seed)

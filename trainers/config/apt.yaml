@@ -26,10 +26,10 @@ tau:                      # relative transfer performance against scratch SAC
 baseline: null            # a finished scratch-SAC run folder: tau in reference mode
 
 collector:
-  total_frames: 15000     # `make run`: APT and scratch SAC, about 12 minutes on 2 CPU cores
-  init_random_frames: 5000
+  total_frames: 12000     # `make run`: APT and scratch SAC in lockstep within 15 min on 2 cores
+  init_random_frames: 2000
 eval:
-  interval: 2500
+  interval: 2000
 
 hydra:
   run:

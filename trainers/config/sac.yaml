@@ -17,7 +17,7 @@ loss:
   gamma: 0.99
   tau: 0.005            # SoftUpdate rate of the target critic
   loss_function: l2
-  alpha_init: 1.0
+  alpha_init: 0.2       # the paper gives no temperature: SAC's usual 0.2, auto-tuned
   fixed_alpha: false
 optim:
   lr: 3.0e-4
