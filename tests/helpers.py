@@ -40,3 +40,26 @@ def random_batch(batch: int = 32, seed: int = 0) -> TensorDict:
         },
         [batch],
     )
+
+
+def untrained_halfcheetah_checkpoint(path, hidden=(32, 32), seed: int = 7, **extra):
+    """A checkpoint of a fresh SAC agent on the HalfCheetah source: (path, env, actor, loss)."""
+    from torchrl.objectives import SACLoss
+
+    from aptrl_torchrl import make_env, save_checkpoint
+    from aptrl_torchrl.trainers.off_policy import make_actor_critic
+
+    env = make_env("halfcheetah/damping/source")
+    torch.manual_seed(seed)
+    actor, critic = make_actor_critic(env, list(hidden))
+    loss = SACLoss(actor, critic, action_spec=env.action_spec)
+    save_checkpoint(
+        path,
+        actor=actor,
+        qvalue_params=loss.qvalue_network_params,
+        env=env,
+        task="halfcheetah/damping/source",
+        hidden=list(hidden),
+        **extra,
+    )
+    return path, env, actor, loss

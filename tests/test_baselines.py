@@ -9,12 +9,13 @@ from pathlib import Path
 
 import pytest
 import torch
+from helpers import untrained_halfcheetah_checkpoint
 from hydra import compose, initialize_config_dir
-from torchrl.objectives import SACLoss, SoftUpdate
+from torchrl.objectives import SoftUpdate
 
-from aptrl_torchrl import load_source, make_env, save_checkpoint
+from aptrl_torchrl import load_source, make_env
 from aptrl_torchrl.checkpoint import read_checkpoint
-from aptrl_torchrl.trainers.off_policy import build_source_sac_loss, make_actor_critic
+from aptrl_torchrl.trainers.off_policy import build_source_sac_loss
 
 ROOT = Path(__file__).resolve().parents[1]
 TASK = "halfcheetah/damping/T2"
@@ -22,20 +23,7 @@ TASK = "halfcheetah/damping/T2"
 
 @pytest.fixture(scope="module")
 def source(tmp_path_factory) -> Path:
-    env = make_env("halfcheetah/damping/source")
-    torch.manual_seed(7)
-    actor, critic = make_actor_critic(env, [32, 32])
-    loss = SACLoss(actor, critic, action_spec=env.action_spec)
-    path = tmp_path_factory.mktemp("source") / "checkpoint.pt"
-    save_checkpoint(
-        path,
-        actor=actor,
-        qvalue_params=loss.qvalue_network_params,
-        env=env,
-        task="halfcheetah/damping/source",
-        hidden=[32, 32],
-    )
-    return path
+    return untrained_halfcheetah_checkpoint(tmp_path_factory.mktemp("source") / "checkpoint.pt")[0]
 
 
 def sac_cfg(*overrides: str):

@@ -4,34 +4,22 @@ from __future__ import annotations
 
 import pytest
 import torch
+from helpers import untrained_halfcheetah_checkpoint
 from torchrl.envs import GymEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type
-from torchrl.objectives import SACLoss
 
 from aptrl_torchrl import load_source, make_env
-from aptrl_torchrl.checkpoint import load_qvalue_params, save_checkpoint
-from aptrl_torchrl.trainers.off_policy import make_actor_critic
+from aptrl_torchrl.checkpoint import load_qvalue_params
 
 HIDDEN = [32, 32]
 
 
 @pytest.fixture(scope="module")
 def checkpoint(tmp_path_factory):
-    env = make_env("halfcheetah/damping/source")
-    actor, critic = make_actor_critic(env, HIDDEN)
-    loss = SACLoss(actor, critic, action_spec=env.action_spec)
     path = tmp_path_factory.mktemp("ckpt") / "checkpoint.pt"
-    save_checkpoint(
-        path,
-        actor=actor,
-        qvalue_params=loss.qvalue_network_params,
-        env=env,
-        task="halfcheetah/damping/source",
-        hidden=HIDDEN,
-        config={"seed": 3},
-        metadata={"eval_return": 12.5},
+    return untrained_halfcheetah_checkpoint(
+        path, config={"seed": 3}, metadata={"eval_return": 12.5}
     )
-    return path, env, actor, loss
 
 
 def test_load_source_restores_the_actor(checkpoint):
