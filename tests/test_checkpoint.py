@@ -11,8 +11,6 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from aptrl_torchrl import load_source, make_env
 from aptrl_torchrl.checkpoint import load_qvalue_params
 
-HIDDEN = [32, 32]
-
 
 @pytest.fixture(scope="module")
 def checkpoint(tmp_path_factory):
