@@ -22,8 +22,12 @@ def make_actor(
     action_spec: TensorSpec,
     hidden: Sequence[int] = PAPER_HIDDEN,
     in_key: str = OBS_KEY,
+    return_log_prob: bool = False,
 ) -> ProbabilisticActor:
-    """A TanhNormal Gaussian policy pi(a|s) squashed into the action spec's box."""
+    """A TanhNormal Gaussian policy pi(a|s) squashed into the action spec's box.
+
+    `return_log_prob=True` writes the sampled action's log-prob (PPO's behaviour log-prob).
+    """
     action_size = action_spec.shape[-1]
     net = nn.Sequential(
         MLP(
@@ -45,9 +49,22 @@ def make_actor(
             "high": action_spec.space.high,
             "tanh_loc": False,
         },
-        return_log_prob=False,
+        return_log_prob=return_log_prob,
         default_interaction_type="random",
     )
+
+
+def make_value(
+    observation_size: int, hidden: Sequence[int] = PAPER_HIDDEN, in_key: str = OBS_KEY
+) -> ValueOperator:
+    """A state-value network V(s) (`state_value`), for PPO-style learners."""
+    net = MLP(
+        in_features=observation_size,
+        out_features=1,
+        num_cells=list(hidden),
+        activation_class=nn.ReLU,
+    )
+    return ValueOperator(net, in_keys=[in_key])
 
 
 def make_critic(

@@ -86,3 +86,35 @@ def test_finetuning_moves_the_weights(source, tmp_path):
         for k, v in read_checkpoint(source)["actor"].items()
     ]
     assert any(moved)
+
+
+def test_repaint_script_trains_with_both_transfer_terms(source, tmp_path):
+    cmd = [
+        sys.executable,
+        str(ROOT / "trainers" / "repaint.py"),
+        f"task={TASK}",
+        f"source={source}",
+        "model.hidden=[32,32]",
+        "collector.total_frames=512",
+        "collector.frames_per_batch=256",
+        "ppo.epochs=2",
+        "eval.interval=256",
+        "eval.episodes=1",
+        "eval.max_steps=100",
+        "log_interval=1",
+        "progress_bar=false",
+        "wandb.mode=disabled",
+        "repaint.zeta=-1e9",
+        f"hydra.run.dir={tmp_path}",
+    ]
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    with (tmp_path / "metrics.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["frames"]) for r in rows] == [0, 256, 512]
+    assert int(rows[-1]["updates"]) == 2 * 2 * 256 // 64
+    scalars = tmp_path / "logs" / "scalars"
+    for name in ("loss_objective", "loss_kickstart", "loss_instance", "loss_critic"):
+        assert (scalars / f"{name}.csv").is_file(), name
+    kickstart = (scalars / "kickstart_coef.csv").read_text().split()
+    assert float(kickstart[-1].split(",")[-1]) == pytest.approx(0.9)  # decayed once

@@ -1,0 +1,47 @@
+# REPAINT (paper appendix `app:repaint`): PPO on the target with kickstarting toward the source
+# policy and advantage-filtered instance transfer from source-policy samples.
+# No official REPAINT code is public: PPO's values are the usual MuJoCo PPO settings
+# (Schulman et al. 2017: clip 0.2, GAE lambda 0.95, gamma 0.99, lr 3e-4, 10 epochs, minibatch 64,
+# 2048-step batches); the REPAINT paper gives beta_0 and its geometric decay but no zeta for
+# MuJoCo, so zeta = 0 (keep source samples with non-negative advantage).
+task: halfcheetah/damping/T2
+source: null            # a checkpoint; null: the shipped checkpoints/<robot>_source.pt
+seed: 0
+threads: 1
+progress_bar: true
+log_interval: 2048
+model:
+  hidden: [200, 200, 200, 200]
+ppo:
+  clip_epsilon: 0.2
+  gamma: 0.99
+  lmbda: 0.95
+  lr: 3.0e-4
+  epochs: 10
+  minibatch: 64
+  entropy_coeff: 0.0
+  critic_coeff: 0.5
+  max_grad_norm: 0.5
+repaint:
+  zeta: 0.0
+  kickstart_coef: 1.0     # beta_0
+  kickstart_decay: 0.9    # beta_{k+1} = decay * beta_k per iteration
+  alpha_representation: 1.0
+  alpha_instance: 1.0
+collector:
+  total_frames: 20480
+  frames_per_batch: 2048  # one REPAINT iteration; the source collects as many
+eval:
+  interval: 4096
+  episodes: 5
+  seed: 1000
+  max_steps: 1000
+wandb:
+  mode: offline
+  project: aptrl-torchrl
+
+hydra:
+  run:
+    dir: runs/repaint/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+  job:
+    chdir: false
