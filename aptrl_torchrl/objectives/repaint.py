@@ -13,8 +13,9 @@ Algorithm `alg:repaint`; Tao et al., 2021).
   `loss_kickstart` carry `alpha_1`, `loss_instance` carries `alpha_2`; the critic is fitted on S
   only (`loss_critic` of the target batch).
 
-No official REPAINT code is public; the defaults here follow the REPAINT paper's PPO settings where
-it states them (clip 0.2, beta_0 = 1 with geometric decay) and are all configurable.
+No official REPAINT code is public; the defaults (beta_0 = 1, decay 0.9, zeta = 0, alpha_1 =
+alpha_2 = 1, PPO's clip 0.2) are our choices, not checked against the REPAINT paper, and all are
+configurable.
 """
 
 from __future__ import annotations

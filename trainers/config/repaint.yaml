@@ -1,9 +1,10 @@
 # REPAINT (paper appendix `app:repaint`): PPO on the target with kickstarting toward the source
 # policy and advantage-filtered instance transfer from source-policy samples.
-# No official REPAINT code is public: PPO's values are the usual MuJoCo PPO settings
+# No official REPAINT code is public. PPO's values are the MuJoCo settings of the PPO paper
 # (Schulman et al. 2017: clip 0.2, GAE lambda 0.95, gamma 0.99, lr 3e-4, 10 epochs, minibatch 64,
-# 2048-step batches); the REPAINT paper gives beta_0 and its geometric decay but no zeta for
-# MuJoCo, so zeta = 0 (keep source samples with non-negative advantage).
+# 2048-step batches). The REPAINT values (beta_0 = 1, decay 0.9 per iteration, zeta = 0: keep
+# source samples with non-negative advantage, alpha_1 = alpha_2 = 1) are our choices, not yet
+# checked against the REPAINT paper; all are configurable.
 task: halfcheetah/damping/T2
 source: null            # a checkpoint; null: the shipped checkpoints/<robot>_source.pt
 seed: 0
