@@ -8,8 +8,6 @@ holding the actor and the value network).
 
 from __future__ import annotations
 
-import json
-import time
 from pathlib import Path
 
 import hydra
@@ -26,7 +24,7 @@ from aptrl_torchrl.objectives import REPAINTLoss
 from aptrl_torchrl.tasks import make_env
 from aptrl_torchrl.trainers.hooks import EvaluationHook, MetricsTable
 from aptrl_torchrl.trainers.loggers import make_logger
-from aptrl_torchrl.trainers.off_policy import format_summary, summarize
+from aptrl_torchrl.trainers.off_policy import format_summary, train_and_summarize
 from aptrl_torchrl.trainers.repaint import REPAINTHook
 
 
@@ -106,21 +104,11 @@ def main(cfg: DictConfig) -> None:
         on_eval=save,
     )
     evaluation.register(trainer)
-    start, interrupted = time.perf_counter(), False
-    try:
-        trainer.train()
-    except KeyboardInterrupt:
-        interrupted = True
-    if evaluation.last_row["frames"] < trainer.collected_frames:
-        evaluation.evaluate(trainer)
-    summary = summarize(
-        evaluation.table.rows(), time.perf_counter() - start, "repaint", cfg.task, cfg.seed
-    )
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    result = train_and_summarize(trainer, evaluation, run_dir, "repaint", cfg)
     logger.close()
     source_collector.shutdown()
-    print(("Interrupted. " if interrupted else "") + f"Run folder: {run_dir}")
-    print(format_summary(summary))
+    print(("Interrupted. " if result.interrupted else "") + f"Run folder: {run_dir}")
+    print(format_summary(result.summary))
 
 
 if __name__ == "__main__":

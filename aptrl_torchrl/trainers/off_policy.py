@@ -13,7 +13,7 @@ import math
 import signal
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -230,12 +230,34 @@ def run_training(
     for hook in hooks:
         hook.register(trainer)
 
+    result = train_and_summarize(
+        trainer, evaluation, run_dir, algorithm, cfg, tracked_scalars, hooks
+    )
+    logger.close()
+    return result
+
+
+def train_and_summarize(
+    trainer: Trainer,
+    evaluation: EvaluationHook,
+    run_dir: Path,
+    algorithm: str,
+    cfg: DictConfig,
+    tracked_scalars: tuple[str, ...] = (),
+    hooks: Sequence[TrainerHookBase] = (),
+) -> RunResult:
+    """`trainer.train()`, a final evaluation, and the summary (also in `summary.json`).
+
+    Ctrl-C or SIGTERM stops training but keeps what was learned: the final evaluation, the
+    checkpoint it writes and the summary still happen. `hooks` are called once more after a
+    final evaluation, and those with a `summary()` method add to the summary.
+    """
     start = time.perf_counter()
     interrupted = False
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     try:
         trainer.train()
-    except KeyboardInterrupt:  # Ctrl-C or SIGTERM: keep what was learned
+    except KeyboardInterrupt:
         interrupted = True
     finally:
         signal.signal(signal.SIGTERM, previous)
@@ -249,7 +271,6 @@ def run_training(
     for hook in hooks:
         summary.update(getattr(hook, "summary", dict)())
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
-    logger.close()
     trainer.collector.shutdown()
     return RunResult(run_dir, rows, summary, interrupted)
 
