@@ -1,4 +1,8 @@
 # Task similarity of a family's four targets to its source (paper Algorithm `alg:task_sim`).
+defaults:
+  - _self_
+  - override hydra/job_logging: stdout   # no similarity.log in the working directory
+
 family: halfcheetah-damping   # halfcheetah-damping | halfcheetah-reward | ant | humanoid
 transitions: 10000            # m random-policy transitions per task
 seed: 0
