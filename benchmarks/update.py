@@ -1,6 +1,10 @@
-"""Update throughput of torchrl's SACLoss against APTLoss, interleaved in one process.
+"""Update throughput of torchrl's SACLoss, APTLoss and a plain-PyTorch SAC, interleaved.
 
     python benchmarks/update.py --threads 1 --rounds 7 --steps 100
+
+"PlainSAC" is a CleanRL-style SAC update written here in plain PyTorch as the reference: twin
+critic and actor MLPs of the same sizes, one Adam each, auto-tuned temperature, a foreach
+Polyak update of the target critics.
 
 Settings: (a) 256x2 hidden, batch 256; (b) the paper's 200x4, batch 64. One update is the
 loss forward, backward, an Adam step and a SoftUpdate of the target critic; obs 17, action 6
@@ -11,12 +15,14 @@ gives median updates/s and the ratio of each to SACLoss.
 from __future__ import annotations
 
 import argparse
+import copy
 import statistics
 import time
 import warnings
 
 import torch
 from tensordict import TensorDict
+from torch import nn
 from torchrl.data import Bounded
 from torchrl.objectives import SACLoss, SoftUpdate
 
@@ -43,7 +49,71 @@ def make_batch(batch: int) -> TensorDict:
     )
 
 
+def mlp(sizes: list[int]) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:], strict=True)):
+        layers.append(nn.Linear(a, b))
+        if i < len(sizes) - 2:
+            layers.append(nn.ReLU())
+    return nn.Sequential(*layers)
+
+
+def make_plain_sac_update(hidden: tuple[int, ...]):
+    """A CleanRL-style SAC update on tensors (no TensorDict), as the speed reference."""
+    actor = mlp([OBS, *hidden, 2 * ACT])
+    critics = nn.ModuleList([mlp([OBS + ACT, *hidden, 1]) for _ in range(2)])
+    targets = copy.deepcopy(critics).requires_grad_(False)
+    log_alpha = torch.zeros((), requires_grad=True)
+    actor_opt = torch.optim.Adam(actor.parameters(), lr=3e-4)
+    critic_opt = torch.optim.Adam(critics.parameters(), lr=3e-4)
+    alpha_opt = torch.optim.Adam([log_alpha], lr=3e-4)
+    online, target = list(critics.parameters()), list(targets.parameters())
+
+    def sample(obs):
+        mean, log_std = actor(obs).chunk(2, -1)
+        std = log_std.clamp(-5, 2).exp()
+        u = mean + std * torch.randn_like(mean)
+        a = torch.tanh(u)
+        log_prob = (
+            torch.distributions.Normal(mean, std).log_prob(u) - torch.log1p(-a.pow(2) + 1e-6)
+        ).sum(-1)
+        return a, log_prob
+
+    def q(nets, obs, act):
+        x = torch.cat([obs, act], -1)
+        return torch.stack([net(x).squeeze(-1) for net in nets])
+
+    def update(batch: TensorDict) -> None:
+        obs, act = batch["observation"], batch["action"]
+        reward = batch["next", "reward"].squeeze(-1)
+        done = batch["next", "terminated"].squeeze(-1).float()
+        alpha = log_alpha.exp().detach()
+        with torch.no_grad():
+            next_a, next_lp = sample(batch["next", "observation"])
+            next_q = q(targets, batch["next", "observation"], next_a).min(0).values
+            y = reward + 0.99 * (1 - done) * (next_q - alpha * next_lp)
+        critic_loss = (q(critics, obs, act) - y).pow(2).mean(-1).sum()
+        critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        critic_opt.step()
+        a, lp = sample(obs)
+        actor_loss = (alpha * lp - q(critics, obs, a).min(0).values).mean()
+        actor_opt.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        actor_opt.step()
+        alpha_loss = -(log_alpha * (lp.detach() - ACT)).mean()
+        alpha_opt.zero_grad(set_to_none=True)
+        alpha_loss.backward()
+        alpha_opt.step()
+        with torch.no_grad():
+            torch._foreach_lerp_(target, online, 0.005)
+
+    return update
+
+
 def make_update(name: str, hidden: tuple[int, ...]):
+    if name == "PlainSAC":
+        return make_plain_sac_update(hidden)
     spec = Bounded(-1.0, 1.0, shape=(ACT,))
     actor, critic = make_actor(OBS, spec, hidden), make_critic(OBS, ACT, hidden)
     if name == "SACLoss":
@@ -73,7 +143,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     warnings.filterwarnings("ignore")
-    variants = ("SACLoss", "APTLoss")
+    variants = ("SACLoss", "APTLoss", "PlainSAC")
     print(f"threads={args.threads} rounds={args.rounds} steps/round={args.steps}")
     print(f"{'setting':<8}{'variant':<10}{'updates/s':>10}{'vs SACLoss':>12}")
     for setting in args.settings:
