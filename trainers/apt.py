@@ -12,7 +12,6 @@ from aptrl_torchrl.checkpoint import (
     build_critic,
     load_qvalue_params,
     load_source,
-    resolve_source,
 )
 from aptrl_torchrl.objectives import APTLoss
 from aptrl_torchrl.trainers.off_policy import (
@@ -23,20 +22,15 @@ from aptrl_torchrl.trainers.off_policy import (
     make_actor_critic,
     run_training,
     sac_loss_kwargs,
+    source_from_config,
 )
 from aptrl_torchrl.trainers.relative_transfer import RelativeTransferHook
 
 DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
 
 
-def source_checkpoint(cfg: DictConfig) -> Path:
-    """`cfg.source` (relative to the launch directory), or the task's shipped source."""
-    source = None if cfg.source is None else hydra.utils.to_absolute_path(cfg.source)
-    return resolve_source(cfg.task, source)
-
-
 def build_apt_loss(cfg: DictConfig, env):
-    source_path = source_checkpoint(cfg)
+    source_path = source_from_config(cfg)
     source_actor, info = load_source(source_path, env)
     actor, critic = make_actor_critic(env, list(cfg.model.hidden))
     options = {

@@ -8,14 +8,17 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
-from aptrl_torchrl.checkpoint import resolve_source
-from aptrl_torchrl.trainers.off_policy import build_source_sac_loss, format_summary, run_training
+from aptrl_torchrl.trainers.off_policy import (
+    build_source_sac_loss,
+    format_summary,
+    run_training,
+    source_from_config,
+)
 
 
 def run(cfg: DictConfig, algorithm: str) -> None:
     """SAC on `cfg.task` from the source checkpoint; shared with `trainers/zeroshot.py`."""
-    source = None if cfg.source is None else hydra.utils.to_absolute_path(cfg.source)
-    path = resolve_source(cfg.task, source)
+    path = source_from_config(cfg)
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     result = run_training(
         cfg, run_dir, lambda env: build_source_sac_loss(cfg, env, path), algorithm

@@ -18,13 +18,17 @@ from torchrl.collectors import Collector
 from torchrl.objectives.value import GAE
 from torchrl.trainers import Trainer
 
-from aptrl_torchrl.checkpoint import load_source, resolve_source, save_checkpoint
+from aptrl_torchrl.checkpoint import load_source, save_checkpoint
 from aptrl_torchrl.models import make_actor, make_value
 from aptrl_torchrl.objectives import REPAINTLoss
 from aptrl_torchrl.tasks import make_env
 from aptrl_torchrl.trainers.hooks import EvaluationHook, MetricsTable
 from aptrl_torchrl.trainers.loggers import make_logger
-from aptrl_torchrl.trainers.off_policy import format_summary, train_and_summarize
+from aptrl_torchrl.trainers.off_policy import (
+    format_summary,
+    source_from_config,
+    train_and_summarize,
+)
 from aptrl_torchrl.trainers.repaint import REPAINTHook
 
 
@@ -36,9 +40,7 @@ def main(cfg: DictConfig) -> None:
     torch.set_num_threads(cfg.threads)
     OmegaConf.save(cfg, run_dir / "config.yaml", resolve=True)
     config = OmegaConf.to_container(cfg, resolve=True)
-    source_path = resolve_source(
-        cfg.task, None if cfg.source is None else hydra.utils.to_absolute_path(cfg.source)
-    )
+    source_path = source_from_config(cfg)
     env, source_env = make_env(cfg.task, seed=cfg.seed), make_env(cfg.task, seed=cfg.seed + 1)
     source, _ = load_source(source_path, env)
     obs_size = env.observation_spec["observation"].shape[-1]

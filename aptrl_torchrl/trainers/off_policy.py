@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import hydra
 import torch
 from omegaconf import DictConfig, OmegaConf
 from torchrl.collectors import Collector
@@ -28,7 +29,13 @@ from torchrl.objectives import SACLoss, SoftUpdate
 from torchrl.record.loggers import Logger
 from torchrl.trainers import Trainer, TrainerHookBase
 
-from ..checkpoint import build_critic, load_qvalue_params, load_source, save_checkpoint
+from ..checkpoint import (
+    build_critic,
+    load_qvalue_params,
+    load_source,
+    resolve_source,
+    save_checkpoint,
+)
 from ..models import actor_network_widths, make_actor, make_critic
 from ..tasks import make_env
 from .hooks import EvaluationHook, MetricsTable, ReplayBufferHook, ScalarTracker
@@ -79,6 +86,12 @@ def build_sac_loss(cfg: DictConfig, env: EnvBase) -> tuple[SACLoss, Probabilisti
     """Scratch SAC: fresh actor and twin critic of `cfg.model.hidden` widths."""
     actor, critic = make_actor_critic(env, list(cfg.model.hidden))
     return SACLoss(actor, critic, **sac_loss_kwargs(cfg.loss, env)), actor
+
+
+def source_from_config(cfg: DictConfig) -> Path:
+    """`cfg.source` (relative to the launch directory), or the task's shipped source."""
+    source = None if cfg.source is None else hydra.utils.to_absolute_path(cfg.source)
+    return resolve_source(cfg.task, source)
 
 
 def build_source_sac_loss(
