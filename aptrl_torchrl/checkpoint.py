@@ -117,6 +117,12 @@ def load_qvalue_params(path: str | Path) -> TensorDict:
     return TensorDict(read_checkpoint(path)["qvalue"]).unflatten_keys(".")
 
 
+def load_source_critic(path: str | Path) -> tuple[ValueOperator, TensorDict]:
+    """A checkpoint's twin critic, for `APTLoss(..., source_critic="own")`: the Q(s, a) module
+    of its architecture and the stacked weights of both critics (`source_qvalue_params`)."""
+    return build_critic(read_checkpoint(path)), load_qvalue_params(path)
+
+
 def build_critic(payload: dict[str, Any]) -> ValueOperator:
     """An (untrained) critic module of the checkpoint's architecture."""
     obs_size, action_size = payload["observation_shape"][-1], payload["action_shape"][-1]

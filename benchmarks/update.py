@@ -124,7 +124,8 @@ def make_loss(name: str, hidden: tuple[int, ...]) -> SACLoss:
     if name == "SACLoss":
         loss = SACLoss(actor, critic, **options)
     else:
-        loss = APTLoss(actor, critic, make_actor(OBS, spec, hidden), **options)
+        source, source_critic = make_actor(OBS, spec, hidden), make_critic(OBS, ACT, hidden)
+        loss = APTLoss(actor, critic, source, source_qvalue_network=source_critic, **options)
     loss.make_value_estimator(gamma=0.99)
     return loss
 

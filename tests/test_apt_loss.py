@@ -35,6 +35,7 @@ def known_loss(w: torch.Tensor, offsets=(0.5, -0.25), **options) -> APTLoss:
     actor = linear_actor(torch.randn(ACT, OBS, generator=g), torch.randn(ACT, generator=g))
     source = linear_actor(torch.randn(ACT, OBS, generator=g), torch.randn(ACT, generator=g))
     critic = make_critic(OBS, ACT, hidden=())
+    options.setdefault("source_critic", "shared")
     loss = APTLoss(actor, critic, source, alpha_init=ALPHA, fixed_alpha=True, **options)
     params = loss.qvalue_network_params
     weight_key = next(k for k in params.keys(True, True) if k[-1] == "weight")
@@ -216,7 +217,7 @@ def grads_by_group(loss: APTLoss) -> set[str]:
 
 @pytest.mark.parametrize("source_critic", ["shared", "own"])
 def test_each_loss_term_reaches_only_its_parameters(source_critic):
-    options = {"alpha_init": 0.5}
+    options = {"alpha_init": 0.5, "source_critic": source_critic}
     if source_critic == "own":
         options.update(source_critic="own", source_qvalue_network=small_critic(4))
     loss = APTLoss(small_actor(0), small_critic(1), small_actor(2), **options)
@@ -234,7 +235,7 @@ def test_each_loss_term_reaches_only_its_parameters(source_critic):
 
 @pytest.mark.parametrize("source_critic", ["shared", "own"])
 def test_soft_update_moves_only_critic_targets(source_critic):
-    options = {}
+    options = {"source_critic": source_critic}
     if source_critic == "own":
         options.update(source_critic="own", source_qvalue_network=small_critic(4))
     loss = APTLoss(small_actor(0), small_critic(1), small_actor(2), **options)
@@ -261,7 +262,9 @@ def test_no_nan_with_saturated_actions_and_large_q():
         with torch.no_grad():
             last.bias[:ACT] = torch.tensor([60.0, -60.0])
     critic = make_critic(OBS, ACT, hidden=())
-    loss = APTLoss(actor, critic, source, advantage="soft", beta_reduction="sample")
+    loss = APTLoss(
+        actor, critic, source, advantage="soft", beta_reduction="sample", source_critic="shared"
+    )
     with torch.no_grad():
         for key, value in loss.qvalue_network_params.items(True, True):
             value.fill_(1e4 if key[-1] == "bias" else 0.0)
@@ -280,7 +283,7 @@ def test_no_nan_with_saturated_actions_and_large_q():
 
 
 def test_set_keys_reaches_both_actors():
-    loss = APTLoss(small_actor(0), small_critic(1), small_actor(2))
+    loss = APTLoss(small_actor(0), small_critic(1), small_actor(2), source_critic="shared")
     loss.set_keys(reward="r")
     assert ("next", "r") in loss.in_keys
     assert "observation" in loss.in_keys

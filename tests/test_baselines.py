@@ -59,7 +59,7 @@ def run(script: str, run_dir: Path, source: Path):
         f"hydra.run.dir={run_dir}",
     ]
     if script == "finetune.py":
-        cmd.append("collector.init_random_frames=100")
+        cmd.append("collector.learning_starts=100")  # acts with the source from frame 0
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-3000:]
     with (run_dir / "metrics.csv").open() as f:

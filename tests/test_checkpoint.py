@@ -51,3 +51,22 @@ def test_not_a_checkpoint(tmp_path):
         load_source(bogus)
     with pytest.raises(FileNotFoundError):
         load_source(tmp_path / "missing.pt")
+
+
+def test_own_source_critic_starts_from_the_checkpoint(checkpoint):
+    """`APTLoss(source_critic="own")` loads the checkpoint's twin critic into the source critic
+    and its target (the source keeps its own value estimates)."""
+    from aptrl_torchrl import APTLoss, load_source_critic
+    from aptrl_torchrl.trainers.off_policy import make_actor_critic
+
+    path, env, _, sac = checkpoint
+    source, _ = load_source(path, env)
+    source_critic, params = load_source_critic(path)
+    actor, critic = make_actor_critic(env, [16])
+    loss = APTLoss(
+        actor, critic, source, source_qvalue_network=source_critic, source_qvalue_params=params
+    )
+    for name in ("source_qvalue_network_params", "target_source_qvalue_network_params"):
+        got = getattr(loss, name).flatten_keys(".")
+        for key, value in sac.qvalue_network_params.flatten_keys(".").items():
+            assert torch.equal(got[key], value.detach()), (name, key)

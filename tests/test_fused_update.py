@@ -51,11 +51,18 @@ def make_loss(
     spec = action_spec(low, high)
     if kind == "sac":
         loss = SACLoss(
-            actor, critic, action_spec=spec, delay_qvalue=True, loss_function=loss_function
+            actor,
+            critic,
+            action_spec=spec,
+            delay_qvalue=True,
+            loss_function=loss_function,
+            **options,
         )
     else:
         torch.manual_seed(seed + 2)
         source = make_actor(OBS, spec, source_hidden or HIDDEN)
+        if options.get("source_critic", "own") == "own" and options.get("sync_source", True):
+            options["source_qvalue_network"] = small_critic(seed + 3)
         loss = APTLoss(
             actor,
             critic,
@@ -67,8 +74,12 @@ def make_loss(
         )
     loss.make_value_estimator(gamma=0.99)
     with torch.no_grad():  # targets unlike the critic, and a non-zero temperature
-        for p in loss.target_qvalue_network_params.values(True, True):
-            p.add_(0.05 * torch.randn_like(p))
+        targets = [loss.target_qvalue_network_params]
+        if getattr(loss, "own_source_critic", False):
+            targets.append(loss.target_source_qvalue_network_params)
+        for params in targets:
+            for p in params.values(True, True):
+                p.add_(0.05 * torch.randn_like(p))
         loss.log_alpha.fill_(-0.7)
     return loss
 
@@ -92,16 +103,28 @@ def fused_grads(fused: FusedUpdate, loss) -> dict[str, torch.Tensor]:
     return {k: v.detach().clone() for k, v in loss.named_parameters() if v.requires_grad}
 
 
+AUTHORS = {"advantage": "authors", "j2": "bce", "beta_grad": True}
 OPTIONS = [
     {},
+    {"source_critic": "shared"},
     {"advantage": "q"},
+    {"advantage": "authors"},
+    {"j2": "bce"},
+    {"beta_grad": True},
+    {"beta_grad": True, "source_critic": "shared", "advantage": "q"},
+    AUTHORS,
+    {**AUTHORS, "beta_reduction": "sample"},
     {"beta_reduction": "sample"},
-    {"advantage": "q", "beta_reduction": "sample"},
+    {"advantage": "q", "beta_reduction": "sample", "source_critic": "shared"},
     {"beta": 0.0, "sync_source": False},
     {"beta": 1.5},
     {"sync_source": False},
     {"beta_max": 1.01},
+    {"beta_max": 1.01, "beta_grad": True},
+    {"source_update_start": 5},  # J1(psi) still off: zero loss and no gradient
     {"source_hidden": (8, 8, 8)},  # a source checkpoint with other widths than the target
+    {"source_hidden": (8, 8, 8), "source_critic": "shared"},
+    {"min_alpha": 0.6, "max_alpha": 0.9},  # log alpha starts at -0.7: clamped up
 ]
 
 
@@ -115,6 +138,10 @@ def test_fused_equals_apt_loss(options):
     fused = FusedUpdate([loss], lr=3e-4, alpha_lr=3e-4)
     fused_out = fused(batch.unsqueeze(0), noise=[d.unsqueeze(0) for d in draws])
     keys = [*LOSS_KEYS, *APT_KEYS] + (["loss_source_actor"] if loss.sync_source else [])
+    keys += ["loss_source_qvalue"] if loss.own_source_critic else []
+    assert set(k for k in fused_out.keys() if k.startswith("loss_")) == set(
+        k for k in out.keys() if k.startswith("loss_")
+    )
     for key in keys:
         torch.testing.assert_close(fused_out[key][0], out[key], atol=TOL, rtol=TOL, msg=key)
     sum(v.sum() for k, v in fused_out.items() if k.startswith("loss_")).backward()
@@ -200,10 +227,16 @@ def test_write_back_round_trip_and_collector_actor_sees_new_weights():
 
 
 def test_unsupported_options_raise():
-    own = make_loss("apt")
-    own.source_critic = "own"
-    with pytest.raises(NotImplementedError, match="shared"):
-        FusedUpdate([own], lr=1e-3, alpha_lr=1e-3)
+    from torchrl.objectives import ValueEstimators
+
+    lambda_targets = make_loss("apt")
+    lambda_targets.make_value_estimator(ValueEstimators.TDLambda, gamma=0.99, lmbda=0.9)
+    with pytest.raises(NotImplementedError, match="TD"):
+        FusedUpdate([lambda_targets], lr=1e-3, alpha_lr=1e-3)
+    with pytest.raises(NotImplementedError, match="twin"):
+        FusedUpdate([make_loss("sac", num_qvalue_nets=3)], lr=1e-3, alpha_lr=1e-3)
+    with pytest.raises(ValueError, match="same j2"):
+        FusedUpdate([make_loss("apt"), make_loss("apt", j2="bce")], lr=1e-3, alpha_lr=1e-3)
     with pytest.raises(TypeError, match="one class"):
         FusedUpdate([make_loss("apt"), make_loss("sac")], lr=1e-3, alpha_lr=1e-3)
 

@@ -8,23 +8,31 @@ APT-RL is SAC on the target task plus two terms:
 * the synchronous source update J1(psi) (Section "Synchronous update of the source policy"):
   SAC's actor loss (eq. `eq:sac_loss`) of the source actor on the same target batch.
 
-Paper text and the authors' public code disagree in places; the defaults follow
-`DESIGN.md` and the other reading is one option away:
+Every formula is a pure function of `aptrl_torchrl.objectives.functional`, which the fast
+path (`FusedUpdate`) calls too. The paper's text and the authors' public code
+(`Apt-RL/algos/algo_utils.py`, `apt.py`) disagree in places; each reading is an option:
 
-============================  ==============================  ===============================
-option                        default (paper / DESIGN.md)     alternative
-============================  ==============================  ===============================
-``advantage``                 ``"soft"``: Algorithm 1's       ``"q"``: eq. `eq:adv_old`,
-                              eq. `eq:adv`                    V cancels
-``beta_reduction``            ``"batch"``: one beta per step  ``"sample"``: a weight per
-                              (the authors' code)             sample
-``beta_max``                  100 (the authors' code)         any positive float
-``source_critic``             ``"shared"``: J1(psi) uses the  ``"own"``: the authors' code,
-                              target critic (paper's J1)      a separate source critic
-J2                            the paper's cross-entropy       (the authors' code uses a
-                                                              binary cross-entropy; not
-                                                              implemented)
-============================  ==============================  ===============================
+=====================  ==================================  ==================================
+option                 default                             alternatives
+=====================  ==================================  ==================================
+``advantage``          ``"soft"``: Algorithm 1's eq.        ``"q"``: eq. `eq:adv_old`;
+                       `eq:adv` (paper)                     ``"authors"``: the authors' code
+``j2``                 ``"cross_entropy"``: -log pi(a_mu)   ``"bce"``: the authors' code
+                       (paper)
+``beta_reduction``     ``"batch"``: one beta per step       ``"sample"``: a weight per sample
+                       (authors' code, paper's beta_t)
+``beta_grad``          ``False``: beta is a weight          ``True``: the authors' code
+``source_critic``      ``"own"``: the source's pretrained   ``"shared"``: J1(psi) on the
+                       critic, trained on target data       target critic (the paper's text)
+                       (authors' code; measured: keeps      wipes out the source, see below
+                       the source alive)
+=====================  ==================================  ==================================
+
+Why the default source critic is the source's own: with ``source_critic="shared"``, J1(psi)
+pulls mu_psi toward the argmax of a freshly initialised target critic. On
+halfcheetah/damping/T2 this took the shipped source's deterministic return from 3725 to
+about -10 within its first 1000 updates (2 seeds), after which APT-RL regularises toward a
+broken policy. The measurements behind the default are in `docs/design.md`.
 """
 
 from __future__ import annotations
@@ -33,33 +41,42 @@ import math
 from dataclasses import dataclass
 
 import torch
-from tensordict import TensorDict, TensorDictBase
+from tensordict import TensorDict, TensorDictBase, TensorDictParams
 from tensordict.nn import ProbabilisticTensorDictSequential, TensorDictModule
 from torch import Tensor
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import SACLoss
 from torchrl.objectives.sac import compute_rsample_log_prob
-from torchrl.objectives.utils import _vmap_func, distance_loss
+from torchrl.objectives.utils import _vmap_func
+
+from . import functional as F
 
 BETA_MODES = ("advantage",)
-ADVANTAGE_FORMS = ("soft", "q")
-BETA_REDUCTIONS = ("batch", "sample")
 SOURCE_CRITICS = ("shared", "own")
 
 
 def tanh_normal_log_prob(dist, action: Tensor, eps: float = 1e-6) -> Tensor:
-    """log pi(a|s) of a torchrl `TanhNormal` at a given action, finite at the box's edges.
+    """log pi(a|s) of a torchrl `TanhNormal` at a given action, finite at the box's edges
+    (`functional.tanh_normal_log_prob_at`); inside the box it equals `dist.log_prob(action)`."""
+    centre, half_range = _action_box(dist)
+    root = dist.root_dist
+    return F.tanh_normal_log_prob_at(root.loc, root.scale, action, centre, half_range, eps)
 
-    The action is mapped to [-1, 1], clipped to [-1 + eps, 1 - eps] and pulled back through
-    tanh: log N(atanh(y); loc, scale) - log(1 - y^2) - log((high - low) / 2), summed over
-    action dimensions. Inside the box it equals `dist.log_prob(action)`.
-    """
-    half_range = (dist.high - dist.low) / 2
-    centre = (dist.high + dist.low) / 2
-    y = ((action - centre) / half_range).clamp(-1 + eps, 1 - eps)
-    normal_log_prob = dist.root_dist.log_prob(torch.atanh(y))
-    log_det = torch.log1p(-y.pow(2)) + torch.log(half_range)
-    return (normal_log_prob - log_det).sum(-1)
+
+def _action_box(dist) -> tuple[Tensor, Tensor]:
+    return (dist.high + dist.low) / 2, (dist.high - dist.low) / 2
+
+
+@dataclass
+class _Draw:
+    """One reparametrised action of an actor: the action, its log-prob, loc, scale and box."""
+
+    action: Tensor
+    log_prob: Tensor
+    loc: Tensor
+    scale: Tensor
+    centre: Tensor
+    half_range: Tensor
 
 
 class APTLoss(SACLoss):
@@ -72,32 +89,44 @@ class APTLoss(SACLoss):
         beta: ``"advantage"`` for beta_t = exp(A_S - A_T) (eq. `eq:adv`), or a float for a
             fixed beta (the paper's ablation, Fig. `fig:ablationstudy`). ``beta=0.0`` with
             ``sync_source=False`` gives exactly SAC's losses and gradients.
-        advantage: ``"soft"`` (default): A_S - A_T = E_mu[Q - alpha log mu] - E_pi[Q - alpha
-            log pi], the second advantage equation `eq:adv` that Algorithm 1 uses. ``"q"``:
-            A_S - A_T = Q(s, a_mu) - Q(s, a_pi), eq. `eq:adv_old`, where V(s) cancels.
-            Q is the min of the twin critic, alpha SAC's temperature; nothing is
-            differentiated through beta.
+        advantage: how A_S - A_T is measured (`functional.advantages`): ``"soft"`` (default,
+            eq. `eq:adv`), ``"q"`` (eq. `eq:adv_old`) or ``"authors"`` (Q - (Q_target - alpha
+            log p), the authors' code).
+        j2: ``"cross_entropy"`` (default): J2 = E_mu[-log pi(a_mu|s)], the paper's;
+            ``"bce"``: BCE(sigmoid(a_pi), a_mu) on reparametrised samples, the authors' code.
         beta_reduction: ``"batch"``: one beta per gradient step, exp of the batch mean of
             A_S - A_T (the authors' code); ``"sample"``: a beta for each sample.
         beta_max: clamp of beta; the exponent is clamped at log(beta_max) before ``exp``.
+        beta_grad: ``False`` (default): beta is a weight, never differentiated. ``True``: the
+            gradient of beta * J2 flows through beta (through A_T) into phi, as in the
+            authors' code; the advantages then use their own draws of a_pi and a_mu,
+            independent of J2's, as each policy call of the authors' code draws anew.
         sync_source: train mu_psi with J1(psi) (`loss_source_actor`) on the target batch,
             with SAC's temperature alpha of the target actor.
-        source_critic: ``"shared"``: J1(psi) uses the target critic Q_theta (the paper's J1);
-            ``"own"``: the source keeps its own twin critic (`source_qvalue_network`, load its
-            weights into `source_qvalue_network_params`), trained with SAC's critic loss on
-            target data (`loss_source_qvalue`), as the authors' code does.
-        source_qvalue_network: the source critic's Q(s, a) module, for ``source_critic="own"``.
+        source_critic: ``"own"`` (default): J1(psi) uses the source's own twin critic
+            (`source_qvalue_network`, its weights loaded into `source_qvalue_network_params`
+            and `target_source_qvalue_network_params`), trained with SAC's critic loss on
+            target data (`loss_source_qvalue`), as the authors' code does. ``"shared"``:
+            J1(psi) uses the target critic Q_theta, the paper's text; measured, it wipes out
+            the source (see the module docstring). Needs no `source_qvalue_network`.
+        source_qvalue_network: the source critic's Q(s, a) module (``source_critic="own"``
+            with ``sync_source``).
+        source_qvalue_params: the source's trained twin-critic weights, stacked as
+            `qvalue_network_params` (`checkpoint.load_source_critic`); loaded into the source
+            critic and its target. Without them both start from `source_qvalue_network`.
+        source_update_start: J1(psi) counts only from this many updates on (a delayed
+            source update; the source critic trains from the start). The count is the
+            buffer `num_updates`, which every forward with gradients enabled increments.
         log_prob_eps: clip of actions inside the box for log pi(a_mu|s), see
             `tanh_normal_log_prob`.
         **sac_kwargs: any `SACLoss` option (``alpha_init``, ``fixed_alpha``, ...).
 
-    The forward returns SAC's ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
-    ``entropy`` and ``loss_transfer`` (beta * J2), ``loss_source_actor`` (J1(psi), when
-    ``sync_source``), ``loss_source_qvalue`` (with ``source_critic="own"``) and the detached
-    diagnostics ``beta``, ``advantage_source``, ``advantage_target`` and ``cross_entropy`` (J2).
-    The advantages are measured against SAC's soft value V(s) = Q(s, a_pi) - alpha log pi(a_pi|s)
-    of the target actor (one sample), so under ``"soft"`` the target's advantage is 0 by
-    construction and the source's is the exponent of beta.
+    The forward returns ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
+    ``entropy`` (SAC's), ``loss_transfer`` (beta * J2), ``loss_source_actor`` (J1(psi), when
+    ``sync_source``), ``loss_source_qvalue`` (the source's own critic) and the detached
+    diagnostics ``beta``, ``advantage_source``, ``advantage_target`` and ``cross_entropy``
+    (J2). Random draws, in order: the bootstrap action of pi, a_pi, a_mu, the bootstrap
+    action of mu (own critic), then a_pi' and a_mu' (``beta_grad``).
     """
 
     @dataclass
@@ -105,6 +134,12 @@ class APTLoss(SACLoss):
         """SAC's keys; the source actor reads and writes the same keys as the target actor."""
 
     default_keys = _AcceptedKeys
+    source_actor_network: TensorDictModule
+    source_actor_network_params: TensorDictParams
+    target_source_actor_network_params: TensorDictParams
+    source_qvalue_network: TensorDictModule
+    source_qvalue_network_params: TensorDictParams
+    target_source_qvalue_network_params: TensorDictParams
 
     def __init__(
         self,
@@ -114,11 +149,15 @@ class APTLoss(SACLoss):
         *,
         beta: str | float = "advantage",
         advantage: str = "soft",
+        j2: str = "cross_entropy",
         beta_reduction: str = "batch",
         beta_max: float = 100.0,
+        beta_grad: bool = False,
         sync_source: bool = True,
-        source_critic: str = "shared",
+        source_critic: str = "own",
         source_qvalue_network: TensorDictModule | None = None,
+        source_qvalue_params: TensorDictBase | None = None,
+        source_update_start: int = 0,
         log_prob_eps: float = 1e-6,
         **sac_kwargs,
     ) -> None:
@@ -126,28 +165,44 @@ class APTLoss(SACLoss):
             raise ValueError(f"beta must be 'advantage' or a float, got {beta!r}.")
         if not isinstance(beta, str) and not (math.isfinite(beta) and beta >= 0):
             raise ValueError(f"A fixed beta must be a finite float >= 0, got {beta!r}.")
-        _check_choice("advantage", advantage, ADVANTAGE_FORMS)
-        _check_choice("beta_reduction", beta_reduction, BETA_REDUCTIONS)
+        _check_choice("advantage", advantage, F.ADVANTAGE_FORMS)
+        _check_choice("j2", j2, F.J2_FORMS)
+        _check_choice("beta_reduction", beta_reduction, F.BETA_REDUCTIONS)
         _check_choice("source_critic", source_critic, SOURCE_CRITICS)
         if not beta_max > 0:
             raise ValueError(f"beta_max must be > 0, got {beta_max}.")
-        if (source_critic == "own") != (source_qvalue_network is not None):
+        if source_update_start < 0:
+            raise ValueError(f"source_update_start must be >= 0, got {source_update_start}.")
+        own = sync_source and source_critic == "own"
+        if own and source_qvalue_network is None:
             raise ValueError(
-                "source_qvalue_network is needed with, and only with, source_critic='own'."
+                "source_critic='own' trains the source with its own pretrained critic: pass "
+                "source_qvalue_network and source_qvalue_params (`load_source_critic`), or choose "
+                "source_critic='shared' or sync_source=False."
+            )
+        if not own and (source_qvalue_network, source_qvalue_params) != (None, None):
+            raise ValueError(
+                "source_qvalue_network and source_qvalue_params are used only with "
+                "source_critic='own' and sync_source."
             )
         super().__init__(actor_network, qvalue_network, **sac_kwargs)
         self.beta_mode = beta
         self.advantage = advantage
+        self.j2 = j2
         self.beta_reduction = beta_reduction
         self.log_beta_max = math.log(beta_max)
+        self.beta_grad = beta_grad
         self.sync_source = sync_source
         self.source_critic = source_critic
+        self.own_source_critic = own
+        self.source_update_start = int(source_update_start)
         self.log_prob_eps = log_prob_eps
+        self.register_buffer("num_updates", torch.zeros((), dtype=torch.long))
         self.convert_to_functional(source_actor_network, "source_actor_network")
         self._set_in_keys()
         if not sync_source:
             self.source_actor_network_params.requires_grad_(False)
-        if source_critic == "own":
+        if own:
             self.convert_to_functional(
                 source_qvalue_network,
                 "source_qvalue_network",
@@ -157,6 +212,12 @@ class APTLoss(SACLoss):
             self._vmap_source_qnetworkN0 = _vmap_func(
                 self.source_qvalue_network, (None, 0), randomness=self.vmap_randomness
             )
+            if source_qvalue_params is not None:
+                for params in (
+                    self.source_qvalue_network_params,
+                    self.target_source_qvalue_network_params,
+                ):
+                    params.data.update_(source_qvalue_params)
 
     # -- keys -----------------------------------------------------------------------------
     def _set_in_keys(self):
@@ -171,7 +232,7 @@ class APTLoss(SACLoss):
             keys = ["loss_actor", "loss_qvalue", "loss_alpha", "loss_transfer"]
             if self.sync_source:
                 keys.append("loss_source_actor")
-            if self.source_critic == "own":
+            if self.own_source_critic:
                 keys.append("loss_source_qvalue")
             keys += ["alpha", "entropy", "beta", "advantage_source", "advantage_target"]
             self._out_keys = keys + ["cross_entropy"]
@@ -183,135 +244,167 @@ class APTLoss(SACLoss):
 
     # -- pieces ---------------------------------------------------------------------------
     def _min_q(self, tensordict: TensorDictBase, action: Tensor, params, vmap_fn) -> Tensor:
-        td_q = tensordict.select(*self.qvalue_network.in_keys, strict=False)
-        td_q.set(self.tensor_keys.action, action)
-        td_q = vmap_fn(td_q, params)
-        return td_q.get(self.tensor_keys.state_action_value).min(0)[0].squeeze(-1)
+        """min over the twin critic (`params`) of Q(s, action)."""
+        return self._twin_q(tensordict, action, params, vmap_fn).min(0)[0]
 
-    def _sample(self, actor, params, tensordict: TensorDictBase):
-        """A reparametrised action of `actor` (with `params`), its log-prob and distribution."""
+    def _twin_q(self, tensordict: TensorDictBase, action: Tensor, params, vmap_fn) -> Tensor:
+        """Both critics' Q(s, action) -> [2, *batch]."""
+        td_q = tensordict.select(*self.qvalue_network.in_keys, strict=False)
+        if action is not None:
+            td_q.set(self.tensor_keys.action, action)
+        td_q = vmap_fn(td_q, params)
+        return td_q.get(self.tensor_keys.state_action_value).squeeze(-1)
+
+    def _sample(self, actor, params, tensordict: TensorDictBase) -> _Draw:
+        """A reparametrised action of `actor` (with `params`), with torchrl's TanhNormal."""
         with (
             set_exploration_type(ExplorationType.RANDOM),
             params.to_module(actor, preserve_module_state=False),
         ):
             dist = actor.get_dist(tensordict)
             action, log_prob = compute_rsample_log_prob(dist)
-        return dist, action, log_prob
+        return _Draw(action, log_prob, dist.root_dist.loc, dist.root_dist.scale, *_action_box(dist))
 
-    def _actor_side(self, tensordict: TensorDictBase):
-        """Samples of both actors and the critic values that the actor-side losses need.
-
-        Returns pi's distribution, log pi(a_pi|s), Q(s, a_pi) (differentiable in a_pi),
-        the detached a_mu, log mu(a_mu|s), Q(s, a_mu), and J1(psi) per sample (or None).
-        With the shared critic and `sync_source`, Q(s, a_pi) and Q(s, a_mu) come from one
-        critic call, and J1(psi)'s Q(s, a_mu) is the one beta uses.
-        """
-        critic = self._cached_detached_qvalue_params
-        dist, a_pi, log_pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
-        with torch.set_grad_enabled(self.sync_source and torch.is_grad_enabled()):
-            _, a_mu, log_mu = self._sample(
-                self.source_actor_network, self.source_actor_network_params, tensordict
-            )
-        loss_source = None
-        if self.sync_source and self.source_critic == "shared":
-            q = self._min_q(
-                tensordict.expand(2, *tensordict.shape),
-                torch.stack([a_pi, a_mu]),
-                critic,
-                self._vmap_qnetworkN0,
-            )
-            q_pi, q_mu = q.unbind(0)
-            loss_source = self._alpha * log_mu - q_mu
-        else:
-            q_pi = self._min_q(tensordict, a_pi, critic, self._vmap_qnetworkN0)
-            with torch.no_grad():
-                q_mu = self._min_q(tensordict, a_mu, critic, self._vmap_qnetworkN0)
-            if self.sync_source:  # the source's own critic
-                q_own = self._min_q(
-                    tensordict,
-                    a_mu,
-                    self.source_qvalue_network_params.detach(),
-                    self._vmap_source_qnetworkN0,
-                )
-                loss_source = self._alpha * log_mu - q_own
-        return dist, log_pi, q_pi, a_mu.detach(), log_mu.detach(), q_mu.detach(), loss_source
-
-    def _beta(self, advantage_gap: Tensor) -> Tensor:
-        """beta_t = exp(A_S - A_T) (eq. `eq:adv`), exponent clamped at log(beta_max)."""
-        if not isinstance(self.beta_mode, str):
-            return torch.full_like(advantage_gap, float(self.beta_mode))
-        if self.beta_reduction == "batch":
-            advantage_gap = advantage_gap.mean().expand_as(advantage_gap)
-        return advantage_gap.clamp(max=self.log_beta_max).exp()
-
-    def _source_qvalue_loss(self, tensordict: TensorDictBase) -> Tensor:
-        """SAC's critic loss for the source's own critic, bootstrapped with mu_psi."""
+    def _critic_loss(self, tensordict, actor, actor_params, params, target_params, vmap_fn):
+        """SAC's critic loss (`functional.twin_critic_loss`) with the value estimator's
+        target, bootstrapped with `actor`'s next action and the target critic; and |TD error|."""
         with torch.no_grad():
-            with (
-                set_exploration_type(ExplorationType.RANDOM),
-                self.source_actor_network_params.to_module(
-                    self.source_actor_network, preserve_module_state=False
-                ),
-            ):
-                next_td = tensordict.get("next").copy()
-                next_action, next_log_prob = compute_rsample_log_prob(
-                    self.source_actor_network.get_dist(next_td)
-                )
-            next_q = self._min_q(
-                next_td,
-                next_action,
-                self.target_source_qvalue_network_params,
-                self._vmap_source_qnetworkN0,
-            )
+            next_td = tensordict.get("next").copy()
+            draw = self._sample(actor, actor_params, next_td)
+            next_q = self._min_q(next_td, draw.action, target_params, vmap_fn)
             td = tensordict.clone(False)
-            next_value = (next_q - self._alpha * next_log_prob).unsqueeze(-1)
-            td.set(("next", self.value_estimator.tensor_keys.value), next_value)
+            next_value = F.soft_state_value(next_q, draw.log_prob, self._alpha)
+            td.set(("next", self.value_estimator.tensor_keys.value), next_value.unsqueeze(-1))
             target = self.value_estimator.value_estimate(td).squeeze(-1)
-        td_pred = self._vmap_source_qnetworkN0(
-            tensordict.select(*self.qvalue_network.in_keys, strict=False),
-            self.source_qvalue_network_params,
+        pred = self._twin_q(tensordict, None, params, vmap_fn)
+        loss = F.twin_critic_loss(pred, target, self.loss_function)
+        return loss, (pred.detach() - target).abs().max(0)[0]
+
+    def _detached_critic(self, own: bool = False):
+        if own:
+            return self.source_qvalue_network_params.detach(), self._vmap_source_qnetworkN0
+        return self._cached_detached_qvalue_params, self._vmap_qnetworkN0
+
+    def _advantages(self, tensordict, pi: _Draw, mu: _Draw, q_pi: Tensor, q_mu: Tensor):
+        """(A_S, A_T) per sample; differentiable in phi only with `beta_grad`."""
+        if self.beta_grad:  # own draws, so that the gradient of beta * J2 is unbiased
+            pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
+            with torch.no_grad():
+                mu = self._sample(
+                    self.source_actor_network, self.source_actor_network_params, tensordict
+                )
+            q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mu.action)
+        with torch.set_grad_enabled(self.beta_grad and torch.is_grad_enabled()):
+            target_q_pi = target_q_mu = None
+            if self.advantage == "authors":
+                target = self.target_qvalue_network_params
+                target_q_pi = self._min_q(tensordict, pi.action, target, self._vmap_qnetworkN0)
+                target_q_mu = self._min_q(
+                    tensordict, mu.action.detach(), target, self._vmap_qnetworkN0
+                )
+            a_s, a_t = F.advantages(
+                self.advantage,
+                self._alpha,
+                q_pi if self.beta_grad else q_pi.detach(),
+                pi.log_prob if self.beta_grad else pi.log_prob.detach(),
+                q_mu.detach(),
+                mu.log_prob.detach(),
+                target_q_pi,
+                None if target_q_mu is None else target_q_mu.detach(),
+            )
+        return a_s, a_t
+
+    def _actor_side_q(
+        self, tensordict, a_pi: Tensor, a_mu: Tensor, differentiate_mu: bool = False
+    ) -> tuple[Tensor, Tensor]:
+        """min Q(s, a_pi) and min Q(s, a_mu) of the target critic with its weights detached
+        (differentiable in the actions; in a_mu only with `differentiate_mu`), one call."""
+        params, vmap_fn = self._detached_critic()
+        both = self._min_q(
+            tensordict.expand(2, *tensordict.shape),
+            torch.stack([a_pi, a_mu if differentiate_mu else a_mu.detach()]),
+            params,
+            vmap_fn,
         )
-        pred = td_pred.get(self.tensor_keys.state_action_value).squeeze(-1)
-        loss = distance_loss(pred, target.expand_as(pred), loss_function=self.loss_function)
-        return loss.sum(0)
+        return both.unbind(0)
+
+    def _source_actor_loss(self, tensordict, mu: _Draw, q_mu_shared: Tensor) -> Tensor:
+        """J1(psi) per sample on the target batch, gated by `source_update_start`."""
+        if self.own_source_critic:
+            params, vmap_fn = self._detached_critic(own=True)
+            q = self._min_q(tensordict, mu.action, params, vmap_fn)
+        else:
+            q = q_mu_shared
+        loss = F.sac_actor_loss(mu.log_prob, q, self._alpha)
+        started = bool(self.num_updates >= self.source_update_start)
+        return loss if started else loss * 0.0
 
     # -- forward --------------------------------------------------------------------------
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         if self.reduction != "mean":
             raise NotImplementedError("APTLoss supports reduction='mean' only.")
-        loss_qvalue, value_metadata = self.qvalue_v2_loss(tensordict)
-        tensordict.set(self.tensor_keys.priority, value_metadata["td_error"])
-        dist, log_pi, q_pi, a_mu, log_mu, q_mu, loss_source = self._actor_side(tensordict)
-        loss_actor = self._alpha * log_pi - q_pi  # J1(phi), eq. `eq:sac_loss`
-
-        with torch.no_grad():
-            q_pi = q_pi.detach()
-            soft_value = q_pi - self._alpha * log_pi.detach()  # V(s) of pi_phi, one sample
-            if self.advantage == "soft":
-                advantage_source = q_mu - self._alpha * log_mu - soft_value
-                advantage_target = q_pi - self._alpha * log_pi.detach() - soft_value
-            else:
-                advantage_source = q_mu - soft_value
-                advantage_target = q_pi - soft_value
-            beta = self._beta(advantage_source - advantage_target)
-
-        cross_entropy = -tanh_normal_log_prob(dist, a_mu, self.log_prob_eps)  # J2 per sample
+        loss_qvalue, td_error = self._critic_loss(
+            tensordict,
+            self.actor_network,
+            self.actor_network_params,
+            self.qvalue_network_params,
+            self.target_qvalue_network_params,
+            self._vmap_qnetworkN0,
+        )
+        tensordict.set(self.tensor_keys.priority, td_error)
+        pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
+        with torch.set_grad_enabled(self.sync_source and torch.is_grad_enabled()):
+            mu = self._sample(
+                self.source_actor_network, self.source_actor_network_params, tensordict
+            )
+        # J1(psi) on the shared critic differentiates Q(s, a_mu) in a_mu
+        shared = self.sync_source and not self.own_source_critic
+        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mu.action, shared)
         out = {
-            "loss_actor": loss_actor.mean(),
+            "loss_actor": F.sac_actor_loss(pi.log_prob, q_pi, self._alpha).mean(),
             "loss_qvalue": loss_qvalue,
-            "loss_alpha": self._alpha_loss(log_prob=log_pi.detach()).mean(),
-            "loss_transfer": (beta * cross_entropy).mean(),
+            "loss_alpha": F.temperature_loss(
+                self.log_alpha, pi.log_prob, self.target_entropy
+            ).mean(),
         }
-        if loss_source is not None:
-            out["loss_source_actor"] = loss_source.mean()
-        if self.source_critic == "own":
-            out["loss_source_qvalue"] = self._source_qvalue_loss(tensordict).mean()
+        if self.sync_source:
+            out["loss_source_actor"] = self._source_actor_loss(tensordict, mu, q_mu).mean()
+        if self.own_source_critic:
+            out["loss_source_qvalue"], _ = self._critic_loss(
+                tensordict,
+                self.source_actor_network,
+                self.source_actor_network_params,
+                self.source_qvalue_network_params,
+                self.target_source_qvalue_network_params,
+                self._vmap_source_qnetworkN0,
+            )
+        advantage_source, advantage_target = self._advantages(tensordict, pi, mu, q_pi, q_mu)
+        beta = F.transfer_beta(
+            advantage_source - advantage_target,
+            self.beta_mode,
+            self.beta_reduction,
+            self.log_beta_max,
+            self.beta_grad,
+        )
+        cross_entropy = F.j2_per_sample(  # a_mu enters J2 detached
+            self.j2,
+            pi.loc,
+            pi.scale,
+            pi.action,
+            mu.action,
+            pi.centre,
+            pi.half_range,
+            self.log_prob_eps,
+        )
+        out["loss_transfer"] = (beta * cross_entropy).mean()
+        if torch.is_grad_enabled():
+            self.num_updates += 1
         out.update(
             alpha=self._alpha,
-            entropy=-log_pi.detach().mean(),
-            beta=beta.mean(),
-            advantage_source=advantage_source.mean(),
-            advantage_target=advantage_target.mean(),
+            entropy=-pi.log_prob.detach().mean(),
+            beta=beta.detach().mean(),
+            advantage_source=advantage_source.detach().mean(),
+            advantage_target=advantage_target.detach().mean(),
             cross_entropy=cross_entropy.detach().mean(),
         )
         return TensorDict(out, batch_size=[])

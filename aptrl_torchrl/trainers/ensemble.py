@@ -35,6 +35,7 @@ from .off_policy import (
     RunSpec,
     finish_run,
     format_summary,
+    learning_starts,
     open_run,
     run_training,
     train_interruptibly,
@@ -146,7 +147,7 @@ class EnsembleDriver:
             trainer._pre_steps_log_hook(batch)
             batches.append(batch)
         first = self.learners[0].trainer
-        if first.collected_frames >= first.collector.init_random_frames:
+        if first.collected_frames >= learning_starts(self.learners[0].cfg):
             self._updates(first.optim_steps_per_batch)
         start = time.perf_counter()
         for learner, batch in zip(self.learners, batches, strict=True):

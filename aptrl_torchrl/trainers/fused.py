@@ -18,14 +18,15 @@ but evaluates all networks of all runs with one `torch.baddbmm` per layer:
 The torchrl modules stay the reference: `FusedUpdate` reads its weights from the runs' losses
 and `write_back()` copies them into those losses' parameters (which the collectors' actors,
 the checkpoints, `load_source` and the hooks read).
-Supported: `SACLoss` and `APTLoss` with ``source_critic="shared"`` (the paper's J1), any
-``beta``, ``advantage``, ``beta_reduction`` and ``sync_source``; any critic loss, TD(0)
-targets, `make_actor` / `make_critic` networks (ReLU MLPs, TanhNormal actors).
+Every formula comes from `aptrl_torchrl.objectives.functional`, the functions `APTLoss`
+calls. Supported: `SACLoss` and `APTLoss` with every option (both source critics, every
+advantage form, both J2 forms, beta's gradient, a delayed source update), min / max alpha,
+any critic loss; TD(0) targets, `make_actor` / `make_critic` networks (ReLU MLPs,
+TanhNormal actors). Anything else raises instead of being ignored.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 
 import torch
@@ -34,13 +35,11 @@ from tensordict.nn import NormalParamExtractor
 from torch import Tensor, nn
 from torchrl.modules import TanhNormal
 from torchrl.objectives import SACLoss
-from torchrl.objectives.utils import distance_loss
+from torchrl.objectives.value import TD0Estimator
 
+from ..objectives import functional as F
 from ..objectives.apt import APTLoss
-
-ACTION_EPS = torch.finfo(torch.float32).resolution  # SafeTanh's clamp of tanh inside (-1, 1)
-HALF_LOG_2PI = 0.5 * math.log(2 * math.pi)
-LOG_2 = math.log(2.0)
+from ..objectives.functional import ACTION_EPS
 
 
 def _linear_leaves(params: TensorDictBase, single: bool) -> list[tuple[Tensor, Tensor]]:
@@ -139,9 +138,20 @@ def _register_action_box(module: nn.Module, actor: nn.Module) -> None:
     module.register_buffer("half_range", (high - low) / 2)
 
 
-def _normal_log_prob(u: Tensor, loc: Tensor, scale: Tensor) -> Tensor:
-    """log N(u; loc, scale) per element, written as torch's `Normal.log_prob`."""
-    return -((u - loc) ** 2) / (2 * scale**2) - scale.log() - HALF_LOG_2PI
+# APTLoss options that every run of one ensemble must share
+APT_OPTIONS = (
+    "beta_mode",
+    "advantage",
+    "j2",
+    "beta_reduction",
+    "log_beta_max",
+    "beta_grad",
+    "sync_source",
+    "source_critic",
+    "own_source_critic",
+    "source_update_start",
+    "log_prob_eps",
+)
 
 
 class FusedUpdate(nn.Module):
@@ -150,8 +160,8 @@ class FusedUpdate(nn.Module):
     Args:
         losses: the K runs' losses, all of one class and with equal options and widths.
         lr, alpha_lr, source_lr: Adam learning rates of actor and critic, of log alpha, and of
-            the source actor (Algorithm `alg:apt_rl`'s alpha_S).
-        gamma, tau: TD(0) discount and Polyak rate of the target critic (`SoftUpdate`).
+            the source actor and its own critic (Algorithm `alg:apt_rl`'s alpha_S).
+        gamma, tau: TD(0) discount and Polyak rate of the target critics (`SoftUpdate`).
         seeds: one seed per run for its own generator of the actors' sampling noise.
     """
 
@@ -174,35 +184,48 @@ class FusedUpdate(nn.Module):
         self.apt = isinstance(first, APTLoss)
         self.gamma, self.tau = gamma, tau
         self.loss_function = first.loss_function
+        self.min_log_alpha, self.max_log_alpha = first.min_log_alpha, first.max_log_alpha
         actor = first.actor_network
         self.head = next(m for m in actor.modules() if isinstance(m, NormalParamExtractor))
         _register_action_box(self, actor)
         self.register_buffer("target_entropy", first.target_entropy.detach().clone())
 
-        self.actor = EnsembleMLP([self._actor_layers(loss) for loss in losses])
-        self.critic = EnsembleMLP([self._critic_layers(loss) for loss in losses])
+        self.actor = EnsembleMLP([_layers(loss.actor_network_params) for loss in losses])
+        self.critic = EnsembleMLP([_layers(loss.qvalue_network_params, 2) for loss in losses])
         self.target_critic = EnsembleMLP(
-            [self._critic_layers(loss, target=True) for loss in losses], buffers=True
+            [_layers(loss.target_qvalue_network_params, 2) for loss in losses], buffers=True
         )
         self.log_alpha = nn.Parameter(torch.stack([loss.log_alpha.detach() for loss in losses]))
         self.log_alpha.requires_grad_(first.log_alpha.requires_grad)
-        groups = [
-            {"params": self.actor.weights() + self.critic.weights(), "lr": lr},
-        ]
+        groups = [{"params": self.actor.weights() + self.critic.weights(), "lr": lr}]
         if self.log_alpha.requires_grad:
             groups.append({"params": [self.log_alpha], "lr": alpha_lr})
+        self.own = False
         if self.apt:
-            self.source = EnsembleMLP([self._actor_layers(loss, source=True) for loss in losses])
-            self.beta_mode, self.advantage = first.beta_mode, first.advantage
-            self.beta_reduction, self.log_beta_max = first.beta_reduction, first.log_beta_max
-            self.sync_source, self.log_prob_eps = first.sync_source, first.log_prob_eps
+            for name in APT_OPTIONS:
+                setattr(self, name, getattr(first, name))
+            self.num_updates = int(first.num_updates)
+            self.source = EnsembleMLP(
+                [_layers(loss.source_actor_network_params) for loss in losses]
+            )
             self.source.requires_grad_(self.sync_source)
             self.same_widths = all(  # then both actors run as one ensemble of 2K members
                 t.shape == s.shape
                 for t, s in zip(self.actor.weights(), self.source.weights(), strict=True)
             )
-            if self.sync_source:
-                groups.append({"params": self.source.weights(), "lr": source_lr or lr})
+            source_params = self.source.weights() if self.sync_source else []
+            self.own = self.own_source_critic
+            if self.own:
+                self.source_critic = EnsembleMLP(
+                    [_layers(loss.source_qvalue_network_params, 2) for loss in losses]
+                )
+                self.target_source_critic = EnsembleMLP(
+                    [_layers(loss.target_source_qvalue_network_params, 2) for loss in losses],
+                    buffers=True,
+                )
+                source_params = source_params + self.source_critic.weights()
+            if source_params:
+                groups.append({"params": source_params, "lr": source_lr or lr})
         self.optimizer = torch.optim.Adam(groups, fused=True)
         seeds = range(self.k) if seeds is None else seeds
         self.generators = [torch.Generator().manual_seed(int(s)) for s in seeds]
@@ -210,61 +233,68 @@ class FusedUpdate(nn.Module):
     # -- construction ---------------------------------------------------------------------
     @staticmethod
     def _check(losses: Sequence[SACLoss]) -> None:
+        """Refuse what the fast path cannot compute exactly (rather than ignore it)."""
         kinds = {type(loss) for loss in losses}
         if len(kinds) != 1 or not issubclass(kinds.pop(), SACLoss):
             raise TypeError("FusedUpdate needs K losses of one class (SACLoss or APTLoss).")
-        if len({loss.loss_function for loss in losses}) != 1:
-            raise ValueError("All runs of one ensemble need the same critic loss function.")
+        first = losses[0]
+        shared = ["loss_function", "min_log_alpha", "max_log_alpha"]
+        if isinstance(first, APTLoss):
+            shared += APT_OPTIONS
+        for name in shared:
+            values = {repr(getattr(loss, name)) for loss in losses}
+            if len(values) != 1:
+                raise ValueError(f"All runs of one ensemble need the same {name}, got {values}.")
         for loss in losses:
-            if isinstance(loss, APTLoss) and loss.source_critic != "shared":
-                raise NotImplementedError(
-                    "The fast path implements source_critic='shared' only; use fast=false."
-                )
+            problems = []
             if loss.num_qvalue_nets != 2:
-                raise NotImplementedError("The fast path implements a twin critic only.")
-
-    @staticmethod
-    def _actor_layers(loss: SACLoss, source: bool = False) -> list[tuple[Tensor, Tensor]]:
-        params = loss.source_actor_network_params if source else loss.actor_network_params
-        return _linear_leaves(params, single=True)
-
-    @staticmethod
-    def _critic_layers(loss: SACLoss, target: bool = False) -> list[tuple[Tensor, Tensor]]:
-        params = loss.target_qvalue_network_params if target else loss.qvalue_network_params
-        return _linear_leaves(params, single=False)  # weights [2, out, in], biases [2, out]
+                problems.append("a twin critic (num_qvalue_nets=2)")
+            if loss.reduction != "mean":
+                problems.append("reduction='mean'")
+            if getattr(loss, "delay_actor", False):
+                problems.append("delay_actor=False")
+            if getattr(loss, "skip_done_states", False):
+                problems.append("skip_done_states=False")
+            if not isinstance(loss.value_estimator, TD0Estimator):
+                problems.append("TD(0) targets (make_value_estimator(ValueEstimators.TD0))")
+            if problems:
+                raise NotImplementedError(
+                    "The fast path implements " + ", ".join(problems) + "; use fast=false."
+                )
 
     # -- weights back into the torchrl modules --------------------------------------------
     @torch.no_grad()
     def write_back(self) -> None:
-        """Copy every run's weights into its loss (actor, twin critic, targets, alpha, source)."""
-        self.actor.write_to([self._actor_layers(loss) for loss in self.losses])
-        self.critic.write_to([self._critic_layers(loss) for loss in self.losses])
-        self.target_critic.write_to([self._critic_layers(loss, True) for loss in self.losses])
+        """Copy every run's weights into its loss (actor, critics, targets, alpha, source)."""
+        losses = self.losses
+        self.actor.write_to([_layers(loss.actor_network_params) for loss in losses])
+        self.critic.write_to([_layers(loss.qvalue_network_params, 2) for loss in losses])
+        self.target_critic.write_to(
+            [_layers(loss.target_qvalue_network_params, 2) for loss in losses]
+        )
         if self.apt:
-            self.source.write_to([self._actor_layers(loss, True) for loss in self.losses])
-        for k, loss in enumerate(self.losses):
+            self.source.write_to([_layers(loss.source_actor_network_params) for loss in losses])
+            for loss in losses:
+                loss.num_updates.fill_(self.num_updates)
+        if self.own:
+            self.source_critic.write_to(
+                [_layers(loss.source_qvalue_network_params, 2) for loss in losses]
+            )
+            self.target_source_critic.write_to(
+                [_layers(loss.target_source_qvalue_network_params, 2) for loss in losses]
+            )
+        for k, loss in enumerate(losses):
             loss.log_alpha.data.copy_(self.log_alpha[k])
 
     # -- the objective --------------------------------------------------------------------
     def _noise(self, shape: tuple[int, ...]) -> Tensor:
         return torch.stack([torch.randn(shape, generator=g) for g in self.generators])
 
-    def _sample(self, net_out: Tensor, eps: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor]:
-        """TanhNormal's reparametrised action and its log-prob, scored at the pre-tanh value."""
+    def _sample(self, net_out: Tensor, noise: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor]:
+        """TanhNormal's reparametrised action, its log-prob, loc and scale."""
         loc, scale = self.head(net_out)
-        u = loc + eps * scale
-        y = torch.tanh(u).clamp(-1 + ACTION_EPS, 1 - ACTION_EPS)
-        log_det = 2 * (LOG_2 - u - nn.functional.softplus(-2 * u)) + self.half_range.log()
-        log_prob = (_normal_log_prob(u, loc, scale) - log_det).sum(-1)
-        return y * self.half_range + self.centre, log_prob, loc, scale
-
-    def _log_prob_at(self, loc: Tensor, scale: Tensor, action: Tensor) -> Tensor:
-        """log pi(a|s) at a given action, clipped inside the box (`tanh_normal_log_prob`)."""
-        y = ((action - self.centre) / self.half_range).clamp(
-            -1 + self.log_prob_eps, 1 - self.log_prob_eps
-        )
-        log_det = torch.log1p(-y.pow(2)) + self.half_range.log()
-        return (_normal_log_prob(torch.atanh(y), loc, scale) - log_det).sum(-1)
+        action, log_prob = F.tanh_normal_rsample(loc, scale, noise, self.centre, self.half_range)
+        return action, log_prob, loc, scale
 
     def _twin(self, x: Tensor, net: EnsembleMLP, weights=None) -> Tensor:
         """Both critics of each run on x [K, N, d] -> [K, 2, N]."""
@@ -272,51 +302,53 @@ class FusedUpdate(nn.Module):
         q = net(x.unsqueeze(1).expand(k, 2, n, d).reshape(2 * k, n, d), weights)
         return q.view(k, 2, n)
 
+    def _critic_loss(self, batch, alpha, actor, critic, target_critic, noise) -> Tensor:
+        """SAC's critic loss [K] (appendix `app:sac`): TD(0) soft Bellman targets with the
+        target critic, bootstrapped with `actor`'s next action."""
+        obs, next_obs = batch["observation"], batch["next", "observation"]
+        with torch.no_grad():
+            next_action, next_log_prob, _, _ = self._sample(actor(next_obs), noise)
+            next_q = self._twin(torch.cat([next_obs, next_action], -1), target_critic)
+            next_value = F.soft_state_value(next_q.min(1).values, next_log_prob, alpha)
+            not_terminated = (~batch["next", "terminated"].squeeze(-1)).to(obs.dtype)
+            reward = batch["next", "reward"].squeeze(-1)
+            target = F.td0_target(reward, not_terminated, next_value, self.gamma)
+        pred = self._twin(torch.cat([obs, batch["action"]], -1), critic)
+        return F.twin_critic_loss(pred, target, self.loss_function)
+
     def forward(self, batch: TensorDictBase, noise: Sequence[Tensor] | None = None) -> TensorDict:
         """The K runs' loss terms (each of shape [K]) on a stacked batch [K, B].
 
-        `noise` gives the standard-normal draws (bootstrap action, a_pi, a_mu; each
-        [K, B, action]) instead of the runs' generators, e.g. to compare with `APTLoss`.
+        `noise` gives the standard-normal draws ([K, B, action] each, in `APTLoss`'s order:
+        bootstrap of pi, a_pi, a_mu, bootstrap of mu, a_pi', a_mu') instead of the runs'
+        generators, e.g. to compare with `APTLoss`.
         """
-        obs, action = batch["observation"], batch["action"]
-        next_obs = batch["next", "observation"]
-        reward = batch["next", "reward"].squeeze(-1)
-        not_terminated = (~batch["next", "terminated"].squeeze(-1)).to(obs.dtype)
-        shape = tuple(action.shape[1:])
+        obs = batch["observation"]
+        shape = tuple(batch["action"].shape[1:])
         noise = list(noise) if noise is not None else None
         draw = (lambda: noise.pop(0)) if noise is not None else (lambda: self._noise(shape))
+        if self.min_log_alpha is not None or self.max_log_alpha is not None:
+            self.log_alpha.data.clamp_(self.min_log_alpha, self.max_log_alpha)
         alpha = self.log_alpha.detach().exp().unsqueeze(-1)  # [K, 1]
 
-        with torch.no_grad():  # TD(0) target with the target critic, `SACLoss` v2
-            next_action, next_log_prob, _, _ = self._sample(self.actor(next_obs), draw())
-            next_q = self._twin(torch.cat([next_obs, next_action], -1), self.target_critic)
-            next_value = next_q.min(1).values - alpha * next_log_prob
-            target = reward + self.gamma * not_terminated * next_value
-        pred = self._twin(torch.cat([obs, action], -1), self.critic)
-        loss_qvalue = (
-            distance_loss(
-                pred, target.unsqueeze(1).expand_as(pred), loss_function=self.loss_function
-            )
-            .sum(1)
-            .mean(-1)
-        )
-
-        if self.apt:
-            out, eps = self._both_actors(obs), torch.cat([draw(), draw()])
-        else:
-            out, eps = self.actor(obs), draw()
-        actions, log_probs, locs, scales = self._sample(out, eps)
-        q = self._actor_side_q(obs, actions)
-        q_pi, log_pi = q[0], log_probs[: self.k]
         out = {
-            "loss_actor": (alpha * log_pi - q_pi).mean(-1),
-            "loss_qvalue": loss_qvalue,
-            "loss_alpha": (
-                -self.log_alpha.unsqueeze(-1) * (log_pi.detach() + self.target_entropy)
-            ).mean(-1),
+            "loss_qvalue": self._critic_loss(
+                batch, alpha, self.actor, self.critic, self.target_critic, draw()
+            )
         }
         if self.apt:
-            out.update(self._transfer(alpha, q, log_probs, actions, locs, scales))
+            net_out, eps = self._both_actors(obs), torch.cat([draw(), draw()])
+        else:
+            net_out, eps = self.actor(obs), draw()
+        sample = self._sample(net_out, eps)
+        q = self._actor_side_q(obs, sample[0], self.critic)  # [M, K, B]
+        q_pi, log_pi = q[0], sample[1][: self.k]
+        out["loss_actor"] = F.sac_actor_loss(log_pi, q_pi, alpha).mean(-1)
+        out["loss_alpha"] = F.temperature_loss(
+            self.log_alpha.unsqueeze(-1), log_pi, self.target_entropy
+        ).mean(-1)
+        if self.apt:
+            out.update(self._transfer(batch, alpha, q, sample, draw))
         out.update(alpha=alpha.squeeze(-1), entropy=-log_pi.detach().mean(-1))
         return TensorDict(out, batch_size=[self.k])
 
@@ -328,8 +360,8 @@ class FusedUpdate(nn.Module):
             return self.actor(torch.cat([obs, obs]), [torch.cat(pair) for pair in pairs])
         return torch.cat([self.actor(obs), self.source(obs)])
 
-    def _actor_side_q(self, obs: Tensor, actions: Tensor) -> Tensor:
-        """min of the twin critic, detached weights, at [M*K, B] actions -> [M, K, B].
+    def _actor_side_q(self, obs: Tensor, actions: Tensor, critic: EnsembleMLP) -> Tensor:
+        """min of a twin critic with detached weights at [M*K, B] actions -> [M, K, B].
 
         Rows are regrouped per run so that each run's critic sees its own actors' actions.
         """
@@ -337,45 +369,77 @@ class FusedUpdate(nn.Module):
         m = actions.shape[0] // k
         x = torch.cat([obs.expand(m, k, n, d).reshape(m * k, n, d), actions], -1)
         x = x.view(m, k, n, -1).transpose(0, 1).reshape(k, m * n, -1)
-        detached = [w.detach() for w in self.critic.weights()]
-        q = self._twin(x, self.critic, detached).min(1).values  # [K, M*B]
+        detached = [w.detach() for w in critic.weights()]
+        q = self._twin(x, critic, detached).min(1).values  # [K, M*B]
         return q.view(k, m, n).transpose(0, 1)
 
-    def _transfer(self, alpha, q, log_probs, actions, locs, scales) -> dict[str, Tensor]:
-        """APT-RL's terms: beta * J2 (eq. `eq:update`), J1(psi) and the diagnostics."""
-        k = self.k
-        q_pi, q_mu = q[0], q[1]
-        log_pi, log_mu = log_probs[:k], log_probs[k:]
+    def _transfer(self, batch, alpha, q, sample, draw) -> dict[str, Tensor]:
+        """APT-RL's terms: beta * J2 (eq. `eq:update`), J1(psi), the source's own critic and
+        the diagnostics, in `APTLoss`'s order of random draws."""
+        k, obs = self.k, batch["observation"]
+        actions, log_probs, locs, scales = sample
         out = {}
-        if self.sync_source:
-            out["loss_source_actor"] = (alpha * log_mu - q_mu).mean(-1)
-        with torch.no_grad():
-            q_pi, q_mu, log_pi, log_mu = (
-                q_pi.detach(),
-                q_mu.detach(),
-                log_pi.detach(),
-                log_mu.detach(),
+        if self.own:
+            out["loss_source_qvalue"] = self._critic_loss(
+                batch, alpha, self.source, self.source_critic, self.target_source_critic, draw()
             )
-            soft_value = q_pi - alpha * log_pi
-            if self.advantage == "soft":
-                advantage_source = q_mu - alpha * log_mu - soft_value
-                advantage_target = q_pi - alpha * log_pi - soft_value
+        if self.sync_source:
+            a_mu, log_mu = actions[k:], log_probs[k:]
+            if self.own:
+                q_source = self._actor_side_q(obs, a_mu, self.source_critic)[0]
             else:
-                advantage_source, advantage_target = q_mu - soft_value, q_pi - soft_value
-            gap = advantage_source - advantage_target
-            if isinstance(self.beta_mode, str):
-                if self.beta_reduction == "batch":
-                    gap = gap.mean(-1, keepdim=True).expand_as(gap)
-                beta = gap.clamp(max=self.log_beta_max).exp()
-            else:
-                beta = torch.full_like(gap, float(self.beta_mode))
-        a_mu = actions[k:].detach()
-        cross_entropy = -self._log_prob_at(locs[:k], scales[:k], a_mu)
+                q_source = q[1]
+            loss = F.sac_actor_loss(log_mu, q_source, alpha).mean(-1)
+            started = self.num_updates >= self.source_update_start
+            out["loss_source_actor"] = loss if started else loss * 0.0
+
+        adv_actions, adv_log_probs, adv_q = actions, log_probs.detach(), q.detach()
+        if self.beta_grad:  # the advantages' own draws (pi's differentiable, mu's detached)
+            adv_locs = torch.cat([locs[:k], locs[k:].detach()])
+            adv_scales = torch.cat([scales[:k], scales[k:].detach()])
+            adv_actions, adv_log_probs = F.tanh_normal_rsample(
+                adv_locs, adv_scales, torch.cat([draw(), draw()]), self.centre, self.half_range
+            )
+            adv_q = self._actor_side_q(obs, adv_actions, self.critic)
+        with torch.set_grad_enabled(self.beta_grad and torch.is_grad_enabled()):
+            target_q = [None, None]
+            if self.advantage == "authors":
+                target_q = self._actor_side_q(obs, adv_actions, self.target_critic).unbind(0)
+            advantage_source, advantage_target = F.advantages(
+                self.advantage,
+                alpha,
+                adv_q[0],
+                adv_log_probs[:k],
+                adv_q[1].detach(),
+                adv_log_probs[k:].detach(),
+                target_q[0],
+                None if target_q[1] is None else target_q[1].detach(),
+            )
+            if not self.beta_grad:
+                advantage_source = advantage_source.detach()
+                advantage_target = advantage_target.detach()
+        beta = F.transfer_beta(
+            advantage_source - advantage_target,
+            self.beta_mode,
+            self.beta_reduction,
+            self.log_beta_max,
+            self.beta_grad,
+        )
+        cross_entropy = F.j2_per_sample(  # a_mu enters J2 detached
+            self.j2,
+            locs[:k],
+            scales[:k],
+            actions[:k],
+            actions[k:],
+            self.centre,
+            self.half_range,
+            self.log_prob_eps,
+        )
         out.update(
             loss_transfer=(beta * cross_entropy).mean(-1),
-            beta=beta.mean(-1),
-            advantage_source=advantage_source.mean(-1),
-            advantage_target=advantage_target.mean(-1),
+            beta=beta.detach().mean(-1),
+            advantage_source=advantage_source.detach().mean(-1),
+            advantage_target=advantage_target.detach().mean(-1),
             cross_entropy=cross_entropy.detach().mean(-1),
         )
         return out
@@ -384,7 +448,7 @@ class FusedUpdate(nn.Module):
     def step(
         self, batch: TensorDictBase | Mapping, noise: Sequence[Tensor] | None = None
     ) -> TensorDict:
-        """Losses, one backward, one Adam step and the Polyak update; detached losses [K]."""
+        """Losses, one backward, one Adam step and the Polyak updates; detached losses [K]."""
         out = self(batch, noise)
         total = sum(v.sum() for key, v in out.items() if key.startswith("loss_"))
         self.optimizer.zero_grad(set_to_none=True)
@@ -392,4 +456,17 @@ class FusedUpdate(nn.Module):
         self.optimizer.step()
         with torch.no_grad():
             torch._foreach_lerp_(self.target_critic.weights(), self.critic.weights(), self.tau)
+            if self.own:
+                torch._foreach_lerp_(
+                    self.target_source_critic.weights(), self.source_critic.weights(), self.tau
+                )
+        if self.apt:
+            self.num_updates += 1
         return out.detach()
+
+
+def _layers(params: TensorDictBase, members: int = 1) -> list[tuple[Tensor, Tensor]]:
+    """(weight, bias) of each Linear layer of a torchrl MLP's parameters, in layer order, with
+    a leading member dim: 1 for an actor (a view, so writes reach `params`), 2 for a twin
+    critic (torchrl's stacked parameters)."""
+    return _linear_leaves(params, single=members == 1)

@@ -76,9 +76,11 @@ class MetricsTable:
 class EvaluationHook(TrainerHookBase):
     """At frame 0 and then every `interval` frames, evaluates the policy and records a row.
 
-    Each row holds frames, updates, wall time, the eval return's mean and std, and the extra
-    scalars returned by `extra()` (e.g. the mean beta since the last eval). Rows go to
-    `metrics.csv` and to the trainer's logger under `eval/`.
+    Each row holds frames, updates, wall time, the eval return's mean and std, with a
+    `source_policy` (APT-RL's source actor mu_psi, trained on target data) its deterministic
+    return `source_eval_return` on the same episodes, and the extra scalars returned by
+    `extra()` (e.g. the mean beta since the last eval). Rows go to `metrics.csv` and to the
+    trainer's logger under `eval/`.
     """
 
     def __init__(
@@ -92,8 +94,10 @@ class EvaluationHook(TrainerHookBase):
         max_steps: int = 1000,
         extra: Callable[[], dict[str, float]] | None = None,
         on_eval: Callable[[dict[str, float]], None] | None = None,
+        source_policy: Callable | None = None,
     ) -> None:
         self.env, self.policy, self.table = env, policy, table
+        self.source_policy = source_policy
         self.interval, self.episodes, self.seed = interval, episodes, seed
         self.max_steps = max_steps
         self.extra = extra or dict
@@ -113,8 +117,13 @@ class EvaluationHook(TrainerHookBase):
             "wall_time": time.perf_counter() - self.start,
             "eval_return": returns.mean().item(),
             "eval_return_std": returns.std().item() if len(returns) > 1 else 0.0,
-            **self.extra(),
         }
+        if self.source_policy is not None:
+            source_returns = evaluate_policy(
+                self.env, self.source_policy, self.episodes, self.seed, self.max_steps
+            )
+            row["source_eval_return"] = sum(source_returns) / len(source_returns)
+        row.update(self.extra())
         self.table.append(row)
         self.next_eval = (trainer.collected_frames // self.interval + 1) * self.interval
         if trainer.logger is not None:

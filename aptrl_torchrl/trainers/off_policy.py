@@ -34,6 +34,7 @@ from ..checkpoint import (
     build_critic,
     load_qvalue_params,
     load_source,
+    load_source_critic,
     resolve_source,
     save_checkpoint,
 )
@@ -111,6 +112,18 @@ def build_source_sac_loss(
     return loss, actor
 
 
+APT_LOSS_OPTIONS = (
+    "advantage",
+    "j2",
+    "beta_reduction",
+    "beta_max",
+    "beta_grad",
+    "sync_source",
+    "source_critic",
+    "source_update_start",
+)
+
+
 def build_apt_loss(cfg: DictConfig, env: EnvBase) -> tuple[APTLoss, ProbabilisticActor]:
     """APT-RL: fresh target actor and twin critic, the source actor (and critic) of `cfg.source`
     (or the task's shipped source), the `loss` options of `trainers/config/apt.yaml`."""
@@ -119,19 +132,23 @@ def build_apt_loss(cfg: DictConfig, env: EnvBase) -> tuple[APTLoss, Probabilisti
     actor, critic = make_actor_critic(env, list(cfg.model.hidden))
     options = {
         "beta": cfg.loss.beta if cfg.loss.beta == "advantage" else float(cfg.loss.beta),
-        "advantage": cfg.loss.advantage,
-        "beta_reduction": cfg.loss.beta_reduction,
-        "beta_max": cfg.loss.beta_max,
-        "sync_source": cfg.loss.sync_source,
-        "source_critic": cfg.loss.source_critic,
+        **{key: cfg.loss[key] for key in APT_LOSS_OPTIONS},
     }
-    if cfg.loss.source_critic == "own":
-        options["source_qvalue_network"] = build_critic(info)
+    if cfg.loss.source_critic == "own" and cfg.loss.sync_source:
+        source_critic, source_critic_params = load_source_critic(source_path)
+        options.update(
+            source_qvalue_network=source_critic, source_qvalue_params=source_critic_params
+        )
     loss = APTLoss(actor, critic, source_actor, **options, **sac_loss_kwargs(cfg.loss, env))
-    if cfg.loss.source_critic == "own":
-        loss.source_qvalue_network_params.data.update_(load_qvalue_params(source_path))
-        loss.target_source_qvalue_network_params.data.update_(load_qvalue_params(source_path))
     return loss, actor
+
+
+def learning_starts(cfg: DictConfig) -> int:
+    """Frames collected before the first update: `collector.learning_starts`, at least the
+    random warm-up `collector.init_random_frames` (null: the warm-up itself)."""
+    start = cfg.collector.get("learning_starts")
+    warmup = cfg.collector.init_random_frames
+    return warmup if start is None else max(int(start), warmup)
 
 
 @dataclass
@@ -211,6 +228,15 @@ def build_learner(
         log_interval=cfg.log_interval,
     )
     ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
+    start = learning_starts(cfg)
+    if start > cfg.collector.init_random_frames:  # e.g. fine-tuning acts with the source first
+        updates_per_batch = trainer.optim_steps_per_batch
+
+        def gate(batch) -> None:
+            ready = trainer.collected_frames >= start
+            trainer.optim_steps_per_batch = updates_per_batch if ready else 0
+
+        trainer.register_op("pre_steps_log", gate)
     trainer.register_op("post_optim", updater.step)
     tracker = ScalarTracker(list(tracked_scalars))
     tracker.register(trainer)
@@ -239,6 +265,7 @@ def build_learner(
         max_steps=cfg.eval.max_steps,
         extra=tracker.pop,
         on_eval=save,
+        source_policy=loss.source_actor_network if isinstance(loss, APTLoss) else None,
     )
     return Learner(
         trainer, loss, actor, env, buffer, optimizer, evaluation, tracker, cfg, run_dir, seed
@@ -417,6 +444,10 @@ def summarize(
         "eval_return_best": max(r["eval_return"] for r in rows),
         "wall_time_s": wall,
     }
+    if "source_eval_return" in last:  # erosion of APT-RL's source shows here
+        summary["source_eval_return_start"] = first["source_eval_return"]
+        summary["source_eval_return_end"] = last["source_eval_return"]
+        summary["source_eval_return_min"] = min(r["source_eval_return"] for r in rows)
     for key in tracked:
         values = [r[key] for r in rows if key in r and math.isfinite(r[key])]
         if values:

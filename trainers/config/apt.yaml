@@ -1,20 +1,25 @@
 # APT-RL on a target task from a source checkpoint (paper Algorithm `alg:apt_rl`).
-# Everything not set here comes from sac.yaml (the paper's hyperparameters);
+# Everything not set here comes from off_policy.yaml (the paper's hyperparameters);
 # `preset=authors` switches to the authors' public-code choices.
 defaults:
-  - sac
+  - off_policy
   - _self_
+  - preset: null
 
 task: halfcheetah/damping/T1
 source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt of the task
 
 loss:
   beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)
-  advantage: soft         # soft (eq:adv) | q (eq:adv_old)
+  advantage: soft         # soft (eq:adv) | q (eq:adv_old) | authors (their code)
+  j2: cross_entropy       # cross_entropy (paper: -log pi(a_mu|s)) | bce (authors' code)
   beta_reduction: batch   # batch (one beta per step) | sample
   beta_max: 100.0
+  beta_grad: false        # true: differentiate beta * J2 through beta (authors' code)
   sync_source: true       # train the source actor with J1(psi) on target data
-  source_critic: shared   # shared (paper) | own (authors' code)
+  source_critic: own      # own: its pretrained critic, trained on target data (keeps the
+                          # source alive; docs/design.md) | shared: the target critic (paper)
+  source_update_start: 0  # J1(psi) starts after this many updates (delayed source update)
 optim:
   source_lr: 3.0e-4       # alpha_S of Algorithm 1
 tau:                      # relative transfer performance against scratch SAC

@@ -1,8 +1,9 @@
 # Zero-shot baseline: the source policy acts in the target and is evaluated on the same
 # schedule as every run; no update ever happens (optim.utd = 0, no random warm-up).
 defaults:
-  - sac
+  - off_policy
   - _self_
+  - preset: null
 
 task: halfcheetah/damping/T1
 source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt of the task

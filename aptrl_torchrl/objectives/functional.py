@@ -1,0 +1,201 @@
+"""APT-RL's and SAC's loss terms as pure tensor functions: the one copy of the math.
+
+`APTLoss` (the torchrl module, eager) and `FusedUpdate` (the fast path, K runs as batched
+ensembles) both compute their losses with these functions, so the two cannot drift apart.
+Every function works on any leading batch shape: `APTLoss` passes [B] tensors, `FusedUpdate`
+[K, B]. Nothing here owns parameters or draws random numbers.
+
+Notation (paper Section `sec:aptrl`): pi_phi is the target actor, mu_psi the source actor,
+Q the min of the twin critic, alpha SAC's temperature.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import Tensor
+from torch.nn import functional as F
+from torchrl.objectives.utils import distance_loss
+
+HALF_LOG_2PI = 0.5 * math.log(2 * math.pi)
+LOG_2 = math.log(2.0)
+# SafeTanh's clamp of tanh inside (-1, 1) (torchrl's TanhNormal samples)
+ACTION_EPS = torch.finfo(torch.float32).resolution
+
+ADVANTAGE_FORMS = ("soft", "q", "authors")
+J2_FORMS = ("cross_entropy", "bce")
+BETA_REDUCTIONS = ("batch", "sample")
+
+
+# -- the TanhNormal policy ------------------------------------------------------------------
+def normal_log_prob(u: Tensor, loc: Tensor, scale: Tensor) -> Tensor:
+    """log N(u; loc, scale) per element, written as torch's `Normal.log_prob`."""
+    return -((u - loc) ** 2) / (2 * scale**2) - scale.log() - HALF_LOG_2PI
+
+
+def tanh_normal_rsample(
+    loc: Tensor, scale: Tensor, noise: Tensor, centre: Tensor, half_range: Tensor
+) -> tuple[Tensor, Tensor]:
+    """TanhNormal's reparametrised action a = centre + half_range * tanh(loc + scale * noise)
+    and log pi(a|s), scored at the pre-tanh value as torchrl's `compute_rsample_log_prob`."""
+    u = loc + noise * scale
+    y = torch.tanh(u).clamp(-1 + ACTION_EPS, 1 - ACTION_EPS)
+    log_det = 2 * (LOG_2 - u - F.softplus(-2 * u)) + half_range.log()
+    log_prob = (normal_log_prob(u, loc, scale) - log_det).sum(-1)
+    return y * half_range + centre, log_prob
+
+
+def tanh_normal_log_prob_at(
+    loc: Tensor,
+    scale: Tensor,
+    action: Tensor,
+    centre: Tensor,
+    half_range: Tensor,
+    eps: float = 1e-6,
+) -> Tensor:
+    """log pi(a|s) of a TanhNormal at a given action, finite at the box's edges.
+
+    The action is mapped to [-1, 1], clipped to [-1 + eps, 1 - eps] and pulled back through
+    tanh: log N(atanh(y); loc, scale) - log(1 - y^2) - log(half_range), summed over action
+    dimensions. Inside the box it equals torchrl's `TanhNormal.log_prob`.
+    """
+    y = ((action - centre) / half_range).clamp(-1 + eps, 1 - eps)
+    log_det = torch.log1p(-y.pow(2)) + half_range.log()
+    return (normal_log_prob(torch.atanh(y), loc, scale) - log_det).sum(-1)
+
+
+# -- SAC (appendix `app:sac`) ---------------------------------------------------------------
+def soft_state_value(q: Tensor, log_prob: Tensor, alpha: Tensor | float) -> Tensor:
+    """V(s) = Q(s, a) - alpha log pi(a|s) at a sampled a ~ pi (one-sample soft value)."""
+    return q - alpha * log_prob
+
+
+def td0_target(reward: Tensor, not_terminated: Tensor, next_value: Tensor, gamma: float) -> Tensor:
+    """The soft Bellman backup r + gamma (1 - terminated) V(s')."""
+    return reward + gamma * not_terminated * next_value
+
+
+def twin_critic_loss(prediction: Tensor, target: Tensor, loss_function: str = "l2") -> Tensor:
+    """SAC's critic loss: prediction [..., 2, B] of both critics against target [..., B];
+    the distance summed over the twins and averaged over the batch -> [...]."""
+    target = target.unsqueeze(-2).expand_as(prediction)
+    return distance_loss(prediction, target, loss_function=loss_function).sum(-2).mean(-1)
+
+
+def sac_actor_loss(log_prob: Tensor, q: Tensor, alpha: Tensor | float) -> Tensor:
+    """J1 per sample (eq. `eq:sac_loss`): alpha log pi(a|s) - Q(s, a), a ~ pi reparametrised.
+
+    The same term trains the source actor mu_psi on target data (the synchronous update)."""
+    return alpha * log_prob - q
+
+
+def temperature_loss(log_alpha: Tensor, log_prob: Tensor, target_entropy: Tensor) -> Tensor:
+    """SAC's temperature loss per sample, -log alpha (log pi(a|s) + target entropy)."""
+    return -log_alpha * (log_prob.detach() + target_entropy)
+
+
+# -- APT-RL's transfer term (eq. `eq:update`) -----------------------------------------------
+def advantages(
+    form: str,
+    alpha: Tensor | float,
+    q_pi: Tensor,
+    log_pi: Tensor,
+    q_mu: Tensor,
+    log_mu: Tensor,
+    target_q_pi: Tensor | None = None,
+    target_q_mu: Tensor | None = None,
+) -> tuple[Tensor, Tensor]:
+    """(A_S, A_T): the advantages of the source's action a_mu ~ mu and the target's a_pi ~ pi.
+
+    * ``"soft"`` (Algorithm 1, eq. `eq:adv`): A(a) = Q(s, a) - alpha log p(a|s) - V(s), with
+      V(s) = Q(s, a_pi) - alpha log pi(a_pi|s); so A_T = 0 and A_S - A_T =
+      [Q(s, a_mu) - alpha log mu(a_mu|s)] - [Q(s, a_pi) - alpha log pi(a_pi|s)].
+    * ``"q"`` (eq. `eq:adv_old`): A(a) = Q(s, a) - V(s), so A_S - A_T = Q(s, a_mu) - Q(s, a_pi).
+    * ``"authors"`` (the authors' public code, `compute_advantage`): A(a) = Q(s, a) -
+      (Q_target(s, a) - alpha log p(a|s)) with the target critic's Q_target; the entropy
+      term has the opposite sign to ``"soft"``, so a confident source raises beta.
+
+    log_mu is the source's log-prob of its own action. Gradients flow wherever the inputs
+    carry them; callers detach what must not be differentiated.
+    """
+    if form == "authors":
+        if target_q_pi is None or target_q_mu is None:
+            raise ValueError("advantage='authors' needs the target critic's values.")
+        return q_mu - (target_q_mu - alpha * log_mu), q_pi - (target_q_pi - alpha * log_pi)
+    value = soft_state_value(q_pi, log_pi, alpha)
+    if form == "soft":
+        return soft_state_value(q_mu, log_mu, alpha) - value, soft_state_value(
+            q_pi, log_pi, alpha
+        ) - value
+    if form == "q":
+        return q_mu - value, q_pi - value
+    raise ValueError(f"advantage must be one of {ADVANTAGE_FORMS}, got {form!r}.")
+
+
+def transfer_weight(gap: Tensor, reduction: str, log_beta_max: float) -> Tensor:
+    """beta_t = exp(A_S - A_T) (eq. `eq:adv`) per sample, from the gap [..., B].
+
+    ``"batch"``: one beta per step, exp of the batch mean of the gap (the authors' code);
+    ``"sample"``: one per sample. The exponent is clamped at log(beta_max) before ``exp``,
+    so a clamped beta carries no gradient (as the authors' `min(exp(.), 100)`).
+    """
+    if reduction == "batch":
+        gap = gap.mean(-1, keepdim=True).expand_as(gap)
+    elif reduction != "sample":
+        raise ValueError(f"beta_reduction must be one of {BETA_REDUCTIONS}, got {reduction!r}.")
+    return gap.clamp(max=log_beta_max).exp()
+
+
+def policy_cross_entropy(
+    loc_pi: Tensor,
+    scale_pi: Tensor,
+    action_mu: Tensor,
+    centre: Tensor,
+    half_range: Tensor,
+    eps: float = 1e-6,
+) -> Tensor:
+    """J2 per sample as the paper defines it: -log pi_phi(a_mu|s), a_mu ~ mu_psi (detached)."""
+    return -tanh_normal_log_prob_at(loc_pi, scale_pi, action_mu.detach(), centre, half_range, eps)
+
+
+def binary_cross_entropy_j2(action_pi: Tensor, action_mu: Tensor) -> Tensor:
+    """J2 per sample as the authors' code computes it: BCE(sigmoid(a_pi), a_mu), averaged
+    over action dimensions, on reparametrised samples (a_pi carries phi's gradient, a_mu is
+    detached). The actions are not in [0, 1]: the authors' torch applied BCE's formula
+    -[t log sigmoid(x) + (1 - t) log(1 - sigmoid(x))] to them regardless (current torch's
+    `BCELoss` refuses such targets; the logits form is the same formula, and its clamp of the
+    logs at -100 only acts for |a| > 100)."""
+    return F.binary_cross_entropy_with_logits(action_pi, action_mu.detach(), reduction="none").mean(
+        -1
+    )
+
+
+def transfer_beta(
+    gap: Tensor, beta: str | float, reduction: str, log_beta_max: float, differentiable: bool
+) -> Tensor:
+    """The weight of J2 per sample: a fixed float `beta`, or beta_t = exp(A_S - A_T)
+    (`transfer_weight`), detached unless `differentiable` (the authors' gradient through beta)."""
+    if not isinstance(beta, str):
+        return torch.full_like(gap, float(beta)).detach()
+    weight = transfer_weight(gap, reduction, log_beta_max)
+    return weight if differentiable else weight.detach()
+
+
+def j2_per_sample(
+    form: str,
+    loc_pi: Tensor,
+    scale_pi: Tensor,
+    action_pi: Tensor,
+    action_mu: Tensor,
+    centre: Tensor,
+    half_range: Tensor,
+    eps: float = 1e-6,
+) -> Tensor:
+    """J2 per sample: ``"cross_entropy"`` (`policy_cross_entropy`, the paper) or ``"bce"``
+    (`binary_cross_entropy_j2`, the authors' code)."""
+    if form == "bce":
+        return binary_cross_entropy_j2(action_pi, action_mu)
+    if form == "cross_entropy":
+        return policy_cross_entropy(loc_pi, scale_pi, action_mu, centre, half_range, eps)
+    raise ValueError(f"j2 must be one of {J2_FORMS}, got {form!r}.")

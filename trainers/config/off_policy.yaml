@@ -1,0 +1,48 @@
+# Settings shared by the off-policy scripts (sac.py, apt.py, finetune.py, zeroshot.py): the
+# paper's hyperparameters (appendix `table:algo_params`): 4x200 networks, lr 3e-4, replay 1e5,
+# batch 64, 1000-step episodes. Each script's config lists it first, then itself, then the
+# `preset` group, so that `preset=authors` overrides the script's own defaults.
+
+task: halfcheetah/damping/source
+seed: 0
+seeds: null             # e.g. [0,1,2,3]: K runs in one process, one fused update
+fast: true              # the fused ensemble update (same loss functions as the torchrl
+                        # losses); false: torchrl's Trainer with the loss modules (reference)
+threads: 1              # torch intra-op threads
+progress_bar: true
+log_interval: 1000      # frames between loss logs
+
+model:
+  hidden: [200, 200, 200, 200]
+loss:
+  gamma: 0.99
+  tau: 0.005            # SoftUpdate rate of the target critic
+  loss_function: l2
+  alpha_init: 0.2       # the paper gives no temperature: SAC's usual 0.2, auto-tuned
+  fixed_alpha: false
+optim:
+  lr: 3.0e-4
+  alpha_lr: 3.0e-4
+  utd: 1.0              # gradient updates per collected frame
+collector:
+  total_frames: 100000
+  frames_per_batch: 50  # the paper's 50 gradient updates per iteration
+  init_random_frames: 5000  # random actions first; no update before them
+  learning_starts: null     # first update after this many frames (null: init_random_frames)
+buffer:
+  size: 100000
+  batch_size: 64
+eval:
+  interval: 5000        # frames between evaluations (deterministic policy)
+  episodes: 5
+  seed: 1000            # episode i of every evaluation uses seed + i
+  max_steps: 1000       # episode length cap of evaluation rollouts
+wandb:
+  mode: offline         # offline | online | disabled
+  project: aptrl-torchrl
+
+hydra:
+  run:
+    dir: runs/sac/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+  job:
+    chdir: false
