@@ -235,6 +235,8 @@ def test_unsupported_options_raise():
         FusedUpdate([lambda_targets], lr=1e-3, alpha_lr=1e-3)
     with pytest.raises(NotImplementedError, match="twin"):
         FusedUpdate([make_loss("sac", num_qvalue_nets=3)], lr=1e-3, alpha_lr=1e-3)
+    with pytest.raises(ValueError, match="gamma"):
+        FusedUpdate([make_loss("apt")], lr=1e-3, alpha_lr=1e-3, gamma=0.9)
     with pytest.raises(ValueError, match="same j2"):
         FusedUpdate([make_loss("apt"), make_loss("apt", j2="bce")], lr=1e-3, alpha_lr=1e-3)
     with pytest.raises(TypeError, match="one class"):

@@ -27,6 +27,7 @@ TanhNormal actors). Anything else raises instead of being ignored.
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Mapping, Sequence
 
 import torch
@@ -161,7 +162,9 @@ class FusedUpdate(nn.Module):
         losses: the K runs' losses, all of one class and with equal options and widths.
         lr, alpha_lr, source_lr: Adam learning rates of actor and critic, of log alpha, and of
             the source actor and its own critic (Algorithm `alg:apt_rl`'s alpha_S).
-        gamma, tau: TD(0) discount and Polyak rate of the target critics (`SoftUpdate`).
+        gamma: TD(0) discount; None (default) takes the losses' value estimator's, and a
+            different one raises.
+        tau: Polyak rate of the target critics (`SoftUpdate`).
         seeds: one seed per run for its own generator of the actors' sampling noise.
     """
 
@@ -172,13 +175,19 @@ class FusedUpdate(nn.Module):
         lr: float,
         alpha_lr: float,
         source_lr: float | None = None,
-        gamma: float = 0.99,
+        gamma: float | None = None,
         tau: float = 0.005,
         seeds: Sequence[int] | None = None,
     ) -> None:
         super().__init__()
         first = losses[0]
         self._check(losses)
+        estimator_gamma = float(first.value_estimator.gamma)
+        if gamma is not None and abs(gamma - estimator_gamma) > 1e-7:
+            raise ValueError(
+                f"gamma={gamma} differs from the losses' value estimator ({estimator_gamma})."
+            )
+        gamma = estimator_gamma
         self.losses = list(losses)
         self.k = len(losses)
         self.apt = isinstance(first, APTLoss)
@@ -238,11 +247,11 @@ class FusedUpdate(nn.Module):
         if len(kinds) != 1 or not issubclass(kinds.pop(), SACLoss):
             raise TypeError("FusedUpdate needs K losses of one class (SACLoss or APTLoss).")
         first = losses[0]
-        shared = ["loss_function", "min_log_alpha", "max_log_alpha"]
+        shared = ["loss_function", "min_log_alpha", "max_log_alpha", "value_estimator.gamma"]
         if isinstance(first, APTLoss):
             shared += APT_OPTIONS
         for name in shared:
-            values = {repr(getattr(loss, name)) for loss in losses}
+            values = {repr(operator.attrgetter(name)(loss)) for loss in losses}
             if len(values) != 1:
                 raise ValueError(f"All runs of one ensemble need the same {name}, got {values}.")
         for loss in losses:
