@@ -74,10 +74,11 @@ def test_sac_writes_a_run_folder(sac_runs):
     "robot, target, options",
     [
         ("halfcheetah", "halfcheetah/damping/T1", []),  # tau live: scratch SAC in lockstep
-        ("halfcheetah", "halfcheetah/damping/T4", ["fast=true"]),  # both on the fast path
-        ("ant", "ant/legs/T1", ["fast=true", "loss.sync_source=false", "tau.mode=off"]),
+        ("halfcheetah", "halfcheetah/damping/T4", ["fast=false"]),  # both eager
+        ("ant", "ant/legs/T1", ["loss.sync_source=false", "tau.mode=off"]),
         ("halfcheetah", "halfcheetah/reward/T1", ["loss.beta=0.5", "loss.advantage=q"]),
-        ("halfcheetah", "halfcheetah/damping/T2", ["loss.source_critic=own", "tau.mode=off"]),
+        ("halfcheetah", "halfcheetah/damping/T2", ["loss.source_critic=shared", "tau.mode=off"]),
+        ("halfcheetah", "halfcheetah/damping/T2", ["fast=false", "tau.mode=off"]),
         ("halfcheetah", "halfcheetah/damping/T3", ["preset=authors", "loss.beta_reduction=sample"]),
         ("ant", "ant/legs/T3", ["tau.mode=off"]),
         ("humanoid", "humanoid/body/T4", ["tau.mode=off"]),
@@ -92,6 +93,8 @@ def test_apt_runs_from_a_source_checkpoint(sac_runs, tmp_path, robot, target, op
     rows = read_metrics(tmp_path)
     assert int(rows[-1]["frames"]) == 300
     assert float(rows[-1]["beta"]) > 0
+    assert all("source_eval_return" in r for r in rows)  # the source actor's own return
+    assert "source_eval_return_end" in stdout
     assert "mean_beta" in stdout
     assert ("tau_return" in stdout) == ("tau.mode=off" not in options)
     if "tau.mode=off" not in options:

@@ -192,8 +192,12 @@ class EnsembleDriver:
             learner.trainer._shutdown_hook()
 
     def _returns(self) -> str:
-        rows = [learner.evaluation.last_row for learner in self.learners]
-        return "eval " + " ".join(f"{r['eval_return']:.0f}" for r in rows if r is not None)
+        """The runs' last eval returns for the progress bar (APT-RL: also the source's)."""
+        rows = [r for r in (learner.evaluation.last_row for learner in self.learners) if r]
+        text = "eval " + " ".join(f"{r['eval_return']:.0f}" for r in rows)
+        if rows and "source_eval_return" in rows[0]:
+            text += " | source " + " ".join(f"{r['source_eval_return']:.0f}" for r in rows)
+        return text
 
 
 def fused_driver(learners: Sequence[Learner]) -> EnsembleDriver:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import time
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -18,6 +19,10 @@ from tensordict import TensorDictBase
 from torchrl.envs import EnvBase
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.trainers import ReplayBufferTrainer, Trainer, TrainerHookBase
+
+
+class SourceErosionWarning(UserWarning):
+    """APT-RL's source actor lost more than half of its eval return during training."""
 
 
 class ReplayBufferHook(ReplayBufferTrainer):
@@ -80,7 +85,8 @@ class EvaluationHook(TrainerHookBase):
     `source_policy` (APT-RL's source actor mu_psi, trained on target data) its deterministic
     return `source_eval_return` on the same episodes, and the extra scalars returned by
     `extra()` (e.g. the mean beta since the last eval). Rows go to `metrics.csv` and to the
-    trainer's logger under `eval/`.
+    trainer's logger under `eval/`. A source whose return falls below half its first value
+    raises a `SourceErosionWarning` once.
     """
 
     def __init__(
@@ -106,6 +112,7 @@ class EvaluationHook(TrainerHookBase):
         self.start = time.perf_counter()
         self.last_row: dict[str, float] | None = None
         self.first_row: dict[str, float] | None = None
+        self._erosion_warned = False
 
     def evaluate(self, trainer: Trainer) -> dict[str, float]:
         returns = torch.tensor(
@@ -123,6 +130,7 @@ class EvaluationHook(TrainerHookBase):
                 self.env, self.source_policy, self.episodes, self.seed, self.max_steps
             )
             row["source_eval_return"] = sum(source_returns) / len(source_returns)
+            self._check_erosion(row)
         row.update(self.extra())
         self.table.append(row)
         self.next_eval = (trainer.collected_frames // self.interval + 1) * self.interval
@@ -137,6 +145,19 @@ class EvaluationHook(TrainerHookBase):
         if self.on_eval is not None:
             self.on_eval(row)
         return row
+
+    def _check_erosion(self, row: dict[str, float]) -> None:
+        first = (self.first_row or row)["source_eval_return"]
+        now = row["source_eval_return"]
+        if not self._erosion_warned and first > 0 and now < first / 2:
+            self._erosion_warned = True
+            warnings.warn(
+                f"The source actor's eval return fell from {first:.0f} to {now:.0f} at "
+                f"{row['frames']} frames: the source update is eroding it (with "
+                "loss.source_critic=shared this is expected; see docs/design.md).",
+                SourceErosionWarning,
+                stacklevel=2,
+            )
 
     def __call__(self, batch: TensorDictBase | None = None) -> None:
         trainer = self.trainer

@@ -1,0 +1,56 @@
+"""beta_t, the target actor's and the source actor's eval return of APT-RL runs, side by side.
+
+    python trainers/plot_beta.py results/beta_curves          # writes beta_curves.png there
+
+Each subfolder of RESULTS with a `metrics.csv` is one run, labelled by the folder's name; beta
+in `metrics.csv` is the mean over the updates since the previous evaluation.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from aptrl_torchrl.trainers.hooks import MetricsTable  # noqa: E402
+
+PANELS = (
+    ("beta", "beta_t (mean since the previous eval)"),
+    ("eval_return", "target actor: eval return"),
+    ("source_eval_return", "source actor: eval return"),
+)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("results", type=Path, help="a folder of run folders")
+    args = parser.parse_args()
+    runs = {
+        p.parent.name: MetricsTable(p).rows() for p in sorted(args.results.glob("*/metrics.csv"))
+    }
+    if not runs:
+        raise SystemExit(f"No */metrics.csv under {args.results}.")
+    fig, axes = plt.subplots(1, len(PANELS), figsize=(5 * len(PANELS), 4))
+    for name, rows in runs.items():
+        for ax, (key, _) in zip(axes, PANELS, strict=True):
+            points = [(r["frames"], r[key]) for r in rows if key in r]
+            if points:
+                ax.plot(*zip(*points, strict=True), marker=".", label=name)
+    for ax, (_, title) in zip(axes, PANELS, strict=True):
+        ax.set_title(title)
+        ax.set_xlabel("frames")
+        ax.grid(alpha=0.3)
+    axes[0].axhline(1.0, color="grey", lw=0.8, ls="--")
+    axes[0].legend(title="run")
+    fig.tight_layout()
+    out = args.results / f"{args.results.name}.png"
+    fig.savefig(out, dpi=110)
+    print(f"Saved {out}")
+
+
+if __name__ == "__main__":
+    main()
