@@ -30,9 +30,12 @@ option                 default                             alternatives
 
 Why the default source critic is the source's own: with ``source_critic="shared"``, J1(psi)
 pulls mu_psi toward the argmax of a freshly initialised target critic. On
-halfcheetah/damping/T2 this took the shipped source's deterministic return from 3725 to
-about -10 within its first 1000 updates (2 seeds), after which APT-RL regularises toward a
-broken policy. The measurements behind the default are in `docs/design.md`.
+halfcheetah/damping/T2 (10k frames, 2k random warm-up, seeds 0-2) it took the shipped
+source's deterministic return from 3735 to -28 ± 17 within its first 1,050 updates, and
+APT-RL, regularised toward the broken source, ended at 386 ± 565 against 3704 ± 43 with the
+source's own critic (whose source rose to 4361 ± 209) and 643 ± 642 for scratch SAC. A
+delayed or a 10x slower source update on the shared critic collapsed too. The measurements
+are in `docs/design.md`.
 """
 
 from __future__ import annotations
@@ -108,7 +111,8 @@ class APTLoss(SACLoss):
             and `target_source_qvalue_network_params`), trained with SAC's critic loss on
             target data (`loss_source_qvalue`), as the authors' code does. ``"shared"``:
             J1(psi) uses the target critic Q_theta, the paper's text; measured, it wipes out
-            the source (see the module docstring). Needs no `source_qvalue_network`.
+            the source (3735 -> -28 within ~1k updates, module docstring). Needs no
+            `source_qvalue_network`.
         source_qvalue_network: the source critic's Q(s, a) module (``source_critic="own"``
             with ``sync_source``).
         source_qvalue_params: the source's trained twin-critic weights, stacked as
