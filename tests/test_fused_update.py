@@ -237,7 +237,7 @@ def test_unsupported_options_raise():
         FusedUpdate([make_loss("sac", num_qvalue_nets=3)], lr=1e-3, alpha_lr=1e-3)
     with pytest.raises(ValueError, match="gamma"):
         FusedUpdate([make_loss("apt")], lr=1e-3, alpha_lr=1e-3, gamma=0.9)
-    with pytest.raises(ValueError, match="same j2"):
+    with pytest.raises(ValueError, match="same transfer"):
         FusedUpdate([make_loss("apt"), make_loss("apt", j2="bce")], lr=1e-3, alpha_lr=1e-3)
     with pytest.raises(TypeError, match="one class"):
         FusedUpdate([make_loss("apt"), make_loss("sac")], lr=1e-3, alpha_lr=1e-3)

@@ -190,17 +190,13 @@ class APTLoss(SACLoss):
                 "source_critic='own' and sync_source."
             )
         super().__init__(actor_network, qvalue_network, **sac_kwargs)
-        self.beta_mode = beta
-        self.advantage = advantage
-        self.j2 = j2
-        self.beta_reduction = beta_reduction
-        self.log_beta_max = math.log(beta_max)
-        self.beta_grad = beta_grad
+        self.transfer = F.TransferOptions(
+            beta, advantage, j2, beta_reduction, math.log(beta_max), beta_grad, log_prob_eps
+        )
         self.sync_source = sync_source
         self.source_critic = source_critic
         self.own_source_critic = own
         self.source_update_start = int(source_update_start)
-        self.log_prob_eps = log_prob_eps
         self.register_buffer("num_updates", torch.zeros((), dtype=torch.long))
         self.convert_to_functional(source_actor_network, "source_actor_network")
         self._set_in_keys()
@@ -284,59 +280,66 @@ class APTLoss(SACLoss):
         loss = F.twin_critic_loss(pred, target, self.loss_function)
         return loss, (pred.detach() - target).abs().max(0)[0]
 
-    def _detached_critic(self, own: bool = False):
-        if own:
-            return self.source_qvalue_network_params.detach(), self._vmap_source_qnetworkN0
-        return self._cached_detached_qvalue_params, self._vmap_qnetworkN0
-
     def _advantages(self, tensordict, pi: _Draw, mu: _Draw, q_pi: Tensor, q_mu: Tensor):
         """(A_S, A_T) per sample; differentiable in phi only with `beta_grad`."""
-        if self.beta_grad:  # own draws, so that the gradient of beta * J2 is unbiased
+        beta_grad = self.transfer.beta_grad
+        if beta_grad:  # own draws, so that the gradient of beta * J2 is unbiased
             pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
             with torch.no_grad():
                 mu = self._sample(
                     self.source_actor_network, self.source_actor_network_params, tensordict
                 )
             q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mu.action)
-        with torch.set_grad_enabled(self.beta_grad and torch.is_grad_enabled()):
-            target_q_pi = target_q_mu = None
-            if self.advantage == "authors":
+        with torch.set_grad_enabled(beta_grad and torch.is_grad_enabled()):
+            target_q = (None, None)
+            if self.transfer.advantage == "authors":
                 target = self.target_qvalue_network_params
-                target_q_pi = self._min_q(tensordict, pi.action, target, self._vmap_qnetworkN0)
-                target_q_mu = self._min_q(
-                    tensordict, mu.action.detach(), target, self._vmap_qnetworkN0
+                target_q = self._actor_side_q(
+                    tensordict, pi.action, mu.action, params=target, differentiate_pi=beta_grad
                 )
-            a_s, a_t = F.advantages(
-                self.advantage,
+            return F.advantages(
+                self.transfer.advantage,
                 self._alpha,
-                q_pi if self.beta_grad else q_pi.detach(),
-                pi.log_prob if self.beta_grad else pi.log_prob.detach(),
-                q_mu.detach(),
-                mu.log_prob.detach(),
-                target_q_pi,
-                None if target_q_mu is None else target_q_mu.detach(),
+                q_pi,
+                pi.log_prob,
+                q_mu,
+                mu.log_prob,
+                *target_q,
+                differentiable=beta_grad,
             )
-        return a_s, a_t
 
     def _actor_side_q(
-        self, tensordict, a_pi: Tensor, a_mu: Tensor, differentiate_mu: bool = False
+        self,
+        tensordict,
+        a_pi: Tensor,
+        a_mu: Tensor,
+        differentiate_mu: bool = False,
+        params=None,
+        differentiate_pi: bool = True,
     ) -> tuple[Tensor, Tensor]:
         """min Q(s, a_pi) and min Q(s, a_mu) of the target critic with its weights detached
-        (differentiable in the actions; in a_mu only with `differentiate_mu`), one call."""
-        params, vmap_fn = self._detached_critic()
+        (or of `params`, e.g. the target critic's), differentiable in the actions that ask for
+        it (a_mu only with `differentiate_mu`), in one critic call."""
+        if params is None:
+            params = self._cached_detached_qvalue_params
         both = self._min_q(
             tensordict.expand(2, *tensordict.shape),
-            torch.stack([a_pi, a_mu if differentiate_mu else a_mu.detach()]),
+            torch.stack(
+                [
+                    a_pi if differentiate_pi else a_pi.detach(),
+                    a_mu if differentiate_mu else a_mu.detach(),
+                ]
+            ),
             params,
-            vmap_fn,
+            self._vmap_qnetworkN0,
         )
         return both.unbind(0)
 
     def _source_actor_loss(self, tensordict, mu: _Draw, q_mu_shared: Tensor) -> Tensor:
         """J1(psi) per sample on the target batch, gated by `source_update_start`."""
         if self.own_source_critic:
-            params, vmap_fn = self._detached_critic(own=True)
-            q = self._min_q(tensordict, mu.action, params, vmap_fn)
+            params = self.source_qvalue_network_params.detach()
+            q = self._min_q(tensordict, mu.action, params, self._vmap_source_qnetworkN0)
         else:
             q = q_mu_shared
         loss = F.sac_actor_loss(mu.log_prob, q, self._alpha)
@@ -383,22 +386,16 @@ class APTLoss(SACLoss):
                 self._vmap_source_qnetworkN0,
             )
         advantage_source, advantage_target = self._advantages(tensordict, pi, mu, q_pi, q_mu)
-        beta = F.transfer_beta(
-            advantage_source - advantage_target,
-            self.beta_mode,
-            self.beta_reduction,
-            self.log_beta_max,
-            self.beta_grad,
-        )
-        cross_entropy = F.j2_per_sample(  # a_mu enters J2 detached
-            self.j2,
+        beta, cross_entropy = F.transfer_term(
+            self.transfer,
+            advantage_source,
+            advantage_target,
             pi.loc,
             pi.scale,
             pi.action,
             mu.action,
             pi.centre,
             pi.half_range,
-            self.log_prob_eps,
         )
         out["loss_transfer"] = (beta * cross_entropy).mean()
         if torch.is_grad_enabled():

@@ -12,6 +12,7 @@ Q the min of the twin critic, alpha SAC's temperature.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import torch
 from torch import Tensor
@@ -105,6 +106,7 @@ def advantages(
     log_mu: Tensor,
     target_q_pi: Tensor | None = None,
     target_q_mu: Tensor | None = None,
+    differentiable: bool = False,
 ) -> tuple[Tensor, Tensor]:
     """(A_S, A_T): the advantages of the source's action a_mu ~ mu and the target's a_pi ~ pi.
 
@@ -116,9 +118,13 @@ def advantages(
       (Q_target(s, a) - alpha log p(a|s)) with the target critic's Q_target; the entropy
       term has the opposite sign to ``"soft"``, so a confident source raises beta.
 
-    log_mu is the source's log-prob of its own action. Gradients flow wherever the inputs
-    carry them; callers detach what must not be differentiated.
+    log_mu is the source's log-prob of its own action. The source's side is detached; the
+    target's too, unless `differentiable` (the authors' gradient through beta into phi).
     """
+    keep = (lambda t: t) if differentiable else (lambda t: None if t is None else t.detach())
+    q_pi, log_pi, target_q_pi = keep(q_pi), keep(log_pi), keep(target_q_pi)
+    q_mu, log_mu = q_mu.detach(), log_mu.detach()
+    target_q_mu = None if target_q_mu is None else target_q_mu.detach()
     if form == "authors":
         if target_q_pi is None or target_q_mu is None:
             raise ValueError("advantage='authors' needs the target critic's values.")
@@ -171,31 +177,48 @@ def binary_cross_entropy_j2(action_pi: Tensor, action_mu: Tensor) -> Tensor:
     )
 
 
-def transfer_beta(
-    gap: Tensor, beta: str | float, reduction: str, log_beta_max: float, differentiable: bool
-) -> Tensor:
-    """The weight of J2 per sample: a fixed float `beta`, or beta_t = exp(A_S - A_T)
-    (`transfer_weight`), detached unless `differentiable` (the authors' gradient through beta)."""
-    if not isinstance(beta, str):
-        return torch.full_like(gap, float(beta)).detach()
-    weight = transfer_weight(gap, reduction, log_beta_max)
-    return weight if differentiable else weight.detach()
+@dataclass(frozen=True)
+class TransferOptions:
+    """How APT-RL's transfer term beta_t * J2 is computed (the options of `APTLoss`)."""
+
+    beta: str | float = "advantage"  # "advantage": exp(A_S - A_T); a float: fixed beta
+    advantage: str = "soft"  # `advantages`' form
+    j2: str = "cross_entropy"  # `j2_per_sample`'s form
+    beta_reduction: str = "batch"  # `transfer_weight`'s reduction
+    log_beta_max: float = math.log(100.0)
+    beta_grad: bool = False  # differentiate beta * J2 through beta (through A_T) into phi
+    log_prob_eps: float = 1e-6  # `tanh_normal_log_prob_at`'s clip inside the box
 
 
-def j2_per_sample(
-    form: str,
+def transfer_term(
+    options: TransferOptions,
+    advantage_source: Tensor,
+    advantage_target: Tensor,
     loc_pi: Tensor,
     scale_pi: Tensor,
     action_pi: Tensor,
     action_mu: Tensor,
     centre: Tensor,
     half_range: Tensor,
-    eps: float = 1e-6,
-) -> Tensor:
-    """J2 per sample: ``"cross_entropy"`` (`policy_cross_entropy`, the paper) or ``"bce"``
-    (`binary_cross_entropy_j2`, the authors' code)."""
-    if form == "bce":
-        return binary_cross_entropy_j2(action_pi, action_mu)
-    if form == "cross_entropy":
-        return policy_cross_entropy(loc_pi, scale_pi, action_mu, centre, half_range, eps)
-    raise ValueError(f"j2 must be one of {J2_FORMS}, got {form!r}.")
+) -> tuple[Tensor, Tensor]:
+    """(beta, J2) per sample, so that the transfer loss is mean(beta * J2) (eq. `eq:update`).
+
+    beta: a fixed float, or beta_t = exp(A_S - A_T) (`transfer_weight`), detached unless
+    `options.beta_grad`. J2: ``"cross_entropy"`` (`policy_cross_entropy`, the paper) or
+    ``"bce"`` (`binary_cross_entropy_j2`, the authors' code); a_mu enters it detached.
+    """
+    gap = advantage_source - advantage_target
+    if isinstance(options.beta, str):
+        beta = transfer_weight(gap, options.beta_reduction, options.log_beta_max)
+        beta = beta if options.beta_grad else beta.detach()
+    else:
+        beta = torch.full_like(gap, float(options.beta)).detach()
+    if options.j2 == "bce":
+        j2 = binary_cross_entropy_j2(action_pi, action_mu)
+    elif options.j2 == "cross_entropy":
+        j2 = policy_cross_entropy(
+            loc_pi, scale_pi, action_mu, centre, half_range, options.log_prob_eps
+        )
+    else:
+        raise ValueError(f"j2 must be one of {J2_FORMS}, got {options.j2!r}.")
+    return beta, j2

@@ -140,19 +140,7 @@ def _register_action_box(module: nn.Module, actor: nn.Module) -> None:
 
 
 # APTLoss options that every run of one ensemble must share
-APT_OPTIONS = (
-    "beta_mode",
-    "advantage",
-    "j2",
-    "beta_reduction",
-    "log_beta_max",
-    "beta_grad",
-    "sync_source",
-    "source_critic",
-    "own_source_critic",
-    "source_update_start",
-    "log_prob_eps",
-)
+APT_OPTIONS = ("transfer", "sync_source", "own_source_critic", "source_update_start")
 
 
 class FusedUpdate(nn.Module):
@@ -402,47 +390,39 @@ class FusedUpdate(nn.Module):
             started = self.num_updates >= self.source_update_start
             out["loss_source_actor"] = loss if started else loss * 0.0
 
-        adv_actions, adv_log_probs, adv_q = actions, log_probs.detach(), q.detach()
-        if self.beta_grad:  # the advantages' own draws (pi's differentiable, mu's detached)
+        options = self.transfer
+        adv_actions, adv_log_probs, adv_q = actions, log_probs, q
+        if options.beta_grad:  # the advantages' own draws (pi's differentiable, mu's detached)
             adv_locs = torch.cat([locs[:k], locs[k:].detach()])
             adv_scales = torch.cat([scales[:k], scales[k:].detach()])
             adv_actions, adv_log_probs = F.tanh_normal_rsample(
                 adv_locs, adv_scales, torch.cat([draw(), draw()]), self.centre, self.half_range
             )
             adv_q = self._actor_side_q(obs, adv_actions, self.critic)
-        with torch.set_grad_enabled(self.beta_grad and torch.is_grad_enabled()):
-            target_q = [None, None]
-            if self.advantage == "authors":
+        with torch.set_grad_enabled(options.beta_grad and torch.is_grad_enabled()):
+            target_q = (None, None)
+            if options.advantage == "authors":
                 target_q = self._actor_side_q(obs, adv_actions, self.target_critic).unbind(0)
             advantage_source, advantage_target = F.advantages(
-                self.advantage,
+                options.advantage,
                 alpha,
                 adv_q[0],
                 adv_log_probs[:k],
-                adv_q[1].detach(),
-                adv_log_probs[k:].detach(),
-                target_q[0],
-                None if target_q[1] is None else target_q[1].detach(),
+                adv_q[1],
+                adv_log_probs[k:],
+                *target_q,
+                differentiable=options.beta_grad,
             )
-            if not self.beta_grad:
-                advantage_source = advantage_source.detach()
-                advantage_target = advantage_target.detach()
-        beta = F.transfer_beta(
-            advantage_source - advantage_target,
-            self.beta_mode,
-            self.beta_reduction,
-            self.log_beta_max,
-            self.beta_grad,
-        )
-        cross_entropy = F.j2_per_sample(  # a_mu enters J2 detached
-            self.j2,
+        beta, cross_entropy = F.transfer_term(
+            options,
+            advantage_source,
+            advantage_target,
             locs[:k],
             scales[:k],
             actions[:k],
             actions[k:],
             self.centre,
             self.half_range,
-            self.log_prob_eps,
         )
         out.update(
             loss_transfer=(beta * cross_entropy).mean(-1),
