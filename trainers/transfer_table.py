@@ -115,7 +115,8 @@ def task_table(task_dir: Path) -> list[str]:
 def plot_task(task_dir: Path, path: Path) -> None:
     """Target and source eval return over frames for every cell of a task."""
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharex=True)
-    for cell in ordered_cells(task_dir):
+    for index, cell in enumerate(ordered_cells(task_dir)):
+        color = f"C{index}"  # one colour per cell in both panels
         runs = [r for r in seed_rows(cell) if r]
         if not runs:
             continue
@@ -125,10 +126,8 @@ def plot_task(task_dir: Path, path: Path) -> None:
             length = min(len(r) for r in runs)
             frames = np.array([row["frames"] for row in runs[0][:length]])
             values = np.array([[row[key] for row in r[:length]] for r in runs])
-            (line,) = ax.plot(frames, values.mean(0), label=f"{cell.name} ({len(runs)})")
-            ax.fill_between(
-                frames, values.min(0), values.max(0), alpha=0.15, color=line.get_color()
-            )
+            ax.plot(frames, values.mean(0), color=color, label=f"{cell.name} ({len(runs)})")
+            ax.fill_between(frames, values.min(0), values.max(0), alpha=0.15, color=color)
     axes[0].set_title("target actor pi_phi: deterministic eval return")
     axes[1].set_title("source actor mu_psi: deterministic eval return")
     for ax in axes:

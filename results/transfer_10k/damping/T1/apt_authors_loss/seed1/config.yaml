@@ -1,0 +1,57 @@
+task: halfcheetah/damping/T1
+seed: 1
+seeds: null
+fast: true
+threads: 1
+progress_bar: false
+log_interval: 1000
+model:
+  hidden:
+  - 200
+  - 200
+  - 200
+  - 200
+loss:
+  gamma: 0.99
+  tau: 0.005
+  loss_function: l2
+  alpha_init: 0.2
+  fixed_alpha: false
+  beta: advantage
+  advantage: authors
+  j2: bce
+  beta_reduction: batch
+  beta_max: 100.0
+  beta_grad: true
+  sync_source: true
+  source_critic: own
+  source_update_start: 0
+optim:
+  lr: 0.0003
+  alpha_lr: 0.0003
+  utd: 1.0
+  source_lr: 0.0003
+collector:
+  total_frames: 10000
+  frames_per_batch: 50
+  init_random_frames: 2000
+  learning_starts: null
+buffer:
+  size: 100000
+  batch_size: 64
+eval:
+  interval: 1000
+  episodes: 5
+  seed: 1000
+  max_steps: 1000
+wandb:
+  mode: disabled
+  project: aptrl-torchrl
+source: null
+tau:
+  mode: 'off'
+  scratch_seed: null
+  threshold: null
+  last_k: 5
+  tolerance: 0.05
+baseline: null

@@ -1,0 +1,40 @@
+task: halfcheetah/damping/T1
+seed: 0
+seeds: null
+fast: true
+threads: 1
+progress_bar: false
+log_interval: 1000
+model:
+  hidden:
+  - 200
+  - 200
+  - 200
+  - 200
+loss:
+  gamma: 0.99
+  tau: 0.005
+  loss_function: l2
+  alpha_init: 0.2
+  fixed_alpha: false
+optim:
+  lr: 0.0003
+  alpha_lr: 0.0003
+  utd: 1.0
+collector:
+  total_frames: 10000
+  frames_per_batch: 50
+  init_random_frames: 0
+  learning_starts: 2000
+buffer:
+  size: 100000
+  batch_size: 64
+eval:
+  interval: 1000
+  episodes: 5
+  seed: 1000
+  max_steps: 1000
+wandb:
+  mode: disabled
+  project: aptrl-torchrl
+source: null
