@@ -114,13 +114,18 @@ def build_actor(payload: dict[str, Any]) -> ProbabilisticActor:
 
 def load_qvalue_params(path: str | Path) -> TensorDict:
     """The twin critic's stacked weights, as `SACLoss.qvalue_network_params` holds them."""
-    return TensorDict(read_checkpoint(path)["qvalue"]).unflatten_keys(".")
+    return qvalue_params_of(read_checkpoint(path))
+
+
+def qvalue_params_of(payload: dict[str, Any]) -> TensorDict:
+    return TensorDict(payload["qvalue"]).unflatten_keys(".")
 
 
 def load_source_critic(path: str | Path) -> tuple[ValueOperator, TensorDict]:
     """A checkpoint's twin critic, for `APTLoss(..., source_critic="own")`: the Q(s, a) module
     of its architecture and the stacked weights of both critics (`source_qvalue_params`)."""
-    return build_critic(read_checkpoint(path)), load_qvalue_params(path)
+    payload = read_checkpoint(path)
+    return build_critic(payload), qvalue_params_of(payload)
 
 
 def build_critic(payload: dict[str, Any]) -> ValueOperator:

@@ -141,6 +141,15 @@ def _register_action_box(module: nn.Module, actor: nn.Module) -> None:
 
 # APTLoss options that every run of one ensemble must share
 APT_OPTIONS = ("transfer", "sync_source", "own_source_critic", "source_update_start")
+# each ensemble of `FusedUpdate` and the loss parameters it mirrors (targets are buffers)
+NETWORKS = {
+    "actor": "actor_network_params",
+    "critic": "qvalue_network_params",
+    "target_critic": "target_qvalue_network_params",
+    "source": "source_actor_network_params",
+    "source_critic": "source_qvalue_network_params",
+    "target_source_critic": "target_source_qvalue_network_params",
+}
 
 
 class FusedUpdate(nn.Module):
@@ -187,39 +196,29 @@ class FusedUpdate(nn.Module):
         _register_action_box(self, actor)
         self.register_buffer("target_entropy", first.target_entropy.detach().clone())
 
-        self.actor = EnsembleMLP([_layers(loss.actor_network_params) for loss in losses])
-        self.critic = EnsembleMLP([_layers(loss.qvalue_network_params, 2) for loss in losses])
-        self.target_critic = EnsembleMLP(
-            [_layers(loss.target_qvalue_network_params, 2) for loss in losses], buffers=True
-        )
+        self.networks: list[str] = []
+        for name in ("actor", "critic", "target_critic"):
+            self._mirror(name)
         self.log_alpha = nn.Parameter(torch.stack([loss.log_alpha.detach() for loss in losses]))
         self.log_alpha.requires_grad_(first.log_alpha.requires_grad)
         groups = [{"params": self.actor.weights() + self.critic.weights(), "lr": lr}]
         if self.log_alpha.requires_grad:
             groups.append({"params": [self.log_alpha], "lr": alpha_lr})
-        self.own = False
+        self.own_source_critic = False
         if self.apt:
             for name in APT_OPTIONS:
                 setattr(self, name, getattr(first, name))
             self.num_updates = int(first.num_updates)
-            self.source = EnsembleMLP(
-                [_layers(loss.source_actor_network_params) for loss in losses]
-            )
+            self._mirror("source")
             self.source.requires_grad_(self.sync_source)
             self.same_widths = all(  # then both actors run as one ensemble of 2K members
                 t.shape == s.shape
                 for t, s in zip(self.actor.weights(), self.source.weights(), strict=True)
             )
             source_params = self.source.weights() if self.sync_source else []
-            self.own = self.own_source_critic
-            if self.own:
-                self.source_critic = EnsembleMLP(
-                    [_layers(loss.source_qvalue_network_params, 2) for loss in losses]
-                )
-                self.target_source_critic = EnsembleMLP(
-                    [_layers(loss.target_source_qvalue_network_params, 2) for loss in losses],
-                    buffers=True,
-                )
+            if self.own_source_critic:
+                self._mirror("source_critic")
+                self._mirror("target_source_critic")
                 source_params = source_params + self.source_critic.weights()
             if source_params:
                 groups.append({"params": source_params, "lr": source_lr or lr})
@@ -228,6 +227,17 @@ class FusedUpdate(nn.Module):
         self.generators = [torch.Generator().manual_seed(int(s)) for s in seeds]
 
     # -- construction ---------------------------------------------------------------------
+    def _layers_of(self, name: str) -> list[list[tuple[Tensor, Tensor]]]:
+        """Each run's (weight, bias) layers of the loss parameters that ensemble `name` mirrors,
+        with a leading member dim: 1 for an actor (a view), 2 for a twin critic."""
+        single = "critic" not in name
+        return [_linear_leaves(getattr(loss, NETWORKS[name]), single) for loss in self.losses]
+
+    def _mirror(self, name: str) -> None:
+        """Build ensemble `name` from the runs' loss parameters (targets as buffers)."""
+        setattr(self, name, EnsembleMLP(self._layers_of(name), buffers=name.startswith("target")))
+        self.networks.append(name)
+
     @staticmethod
     def _check(losses: Sequence[SACLoss]) -> None:
         """Refuse what the fast path cannot compute exactly (rather than ignore it)."""
@@ -264,22 +274,11 @@ class FusedUpdate(nn.Module):
     def write_back(self) -> None:
         """Copy every run's weights into its loss (actor, critics, targets, alpha, source)."""
         losses = self.losses
-        self.actor.write_to([_layers(loss.actor_network_params) for loss in losses])
-        self.critic.write_to([_layers(loss.qvalue_network_params, 2) for loss in losses])
-        self.target_critic.write_to(
-            [_layers(loss.target_qvalue_network_params, 2) for loss in losses]
-        )
+        for name in self.networks:
+            getattr(self, name).write_to(self._layers_of(name))
         if self.apt:
-            self.source.write_to([_layers(loss.source_actor_network_params) for loss in losses])
             for loss in losses:
                 loss.num_updates.fill_(self.num_updates)
-        if self.own:
-            self.source_critic.write_to(
-                [_layers(loss.source_qvalue_network_params, 2) for loss in losses]
-            )
-            self.target_source_critic.write_to(
-                [_layers(loss.target_source_qvalue_network_params, 2) for loss in losses]
-            )
         for k, loss in enumerate(losses):
             loss.log_alpha.data.copy_(self.log_alpha[k])
 
@@ -376,13 +375,13 @@ class FusedUpdate(nn.Module):
         k, obs = self.k, batch["observation"]
         actions, log_probs, locs, scales = sample
         out = {}
-        if self.own:
+        if self.own_source_critic:
             out["loss_source_qvalue"] = self._critic_loss(
                 batch, alpha, self.source, self.source_critic, self.target_source_critic, draw()
             )
         if self.sync_source:
             a_mu, log_mu = actions[k:], log_probs[k:]
-            if self.own:
+            if self.own_source_critic:
                 q_source = self._actor_side_q(obs, a_mu, self.source_critic)[0]
             else:
                 q_source = q[1]
@@ -445,17 +444,10 @@ class FusedUpdate(nn.Module):
         self.optimizer.step()
         with torch.no_grad():
             torch._foreach_lerp_(self.target_critic.weights(), self.critic.weights(), self.tau)
-            if self.own:
+            if self.own_source_critic:
                 torch._foreach_lerp_(
                     self.target_source_critic.weights(), self.source_critic.weights(), self.tau
                 )
         if self.apt:
             self.num_updates += 1
         return out.detach()
-
-
-def _layers(params: TensorDictBase, members: int = 1) -> list[tuple[Tensor, Tensor]]:
-    """(weight, bias) of each Linear layer of a torchrl MLP's parameters, in layer order, with
-    a leading member dim: 1 for an actor (a view, so writes reach `params`), 2 for a twin
-    critic (torchrl's stacked parameters)."""
-    return _linear_leaves(params, single=members == 1)
