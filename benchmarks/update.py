@@ -3,7 +3,7 @@
     python benchmarks/update.py --threads 1 --rounds 7 --steps 100
     python benchmarks/update.py --threads 2 --ensemble 1,2,4,8    # K runs in one ensemble
 
-"FusedAPT" is the trainers' fast path (`aptrl_torchrl.trainers.fused.FusedUpdate`, `fast=true`)
+"FusedAPT" is the trainers' fast path (`aptrl_torchrl.run.fused_update.FusedUpdate`, `fast=true`)
 on one run; with `--ensemble`, K APT runs share one `FusedUpdate` and the table gives the total
 updates/s (K updates per step) against K=1.
 
@@ -33,7 +33,7 @@ from torchrl.objectives import SACLoss, SoftUpdate
 
 from aptrl_torchrl.models import make_actor, make_critic
 from aptrl_torchrl.objectives import APTLoss
-from aptrl_torchrl.trainers.fused import FusedUpdate
+from aptrl_torchrl.run.fused_update import FusedUpdate
 
 OBS, ACT = 17, 6
 SETTINGS = {"a": ((256, 256), 256), "b": ((200, 200, 200, 200), 64)}

@@ -5,6 +5,7 @@ from pathlib import Path
 
 os.environ.setdefault("RL_WARNINGS", "False")
 sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(1, str(Path(__file__).parents[1] / "trainers"))  # the scripts' hydra_settings
 warnings.filterwarnings("ignore", category=UserWarning, module="torchrl")
 
 import torch  # noqa: E402

@@ -47,7 +47,7 @@ def untrained_halfcheetah_checkpoint(path, hidden=(32, 32), seed: int = 7, **ext
     from torchrl.objectives import SACLoss
 
     from aptrl_torchrl import make_env, save_checkpoint
-    from aptrl_torchrl.trainers.off_policy import make_actor_critic
+    from aptrl_torchrl.run import make_actor_critic
 
     env = make_env("halfcheetah/damping/source")
     torch.manual_seed(seed)

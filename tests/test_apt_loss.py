@@ -10,7 +10,7 @@ import torch
 from helpers import ACT, OBS, action_spec, random_batch, small_actor, small_critic
 from torchrl.objectives import SACLoss, SoftUpdate
 
-import aptrl_torchrl.objectives.apt as apt_module
+import aptrl_torchrl.objectives.apt_loss as apt_module
 from aptrl_torchrl.models import make_actor, make_critic
 from aptrl_torchrl.objectives import APTLoss, tanh_normal_log_prob
 

@@ -10,12 +10,10 @@ from pathlib import Path
 import pytest
 import torch
 from helpers import untrained_halfcheetah_checkpoint
-from hydra import compose, initialize_config_dir
-from torchrl.objectives import SoftUpdate
 
 from aptrl_torchrl import load_source, make_env
 from aptrl_torchrl.checkpoint import read_checkpoint
-from aptrl_torchrl.trainers.off_policy import build_source_sac_loss
+from aptrl_torchrl.run import SACSettings, build_source_sac_loss
 
 ROOT = Path(__file__).resolve().parents[1]
 TASK = "halfcheetah/damping/T2"
@@ -26,22 +24,17 @@ def source(tmp_path_factory) -> Path:
     return untrained_halfcheetah_checkpoint(tmp_path_factory.mktemp("source") / "checkpoint.pt")[0]
 
 
-def sac_cfg(*overrides: str):
-    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
-        return compose("finetune", [f"task={TASK}", *overrides])
-
-
 def test_finetuning_starts_from_exactly_the_source_weights(source):
     env = make_env(TASK)
-    loss, actor = build_source_sac_loss(sac_cfg(), env, source)
-    SoftUpdate(loss, tau=0.005)
+    loss, actor = build_source_sac_loss(env, source, SACSettings())
     payload = read_checkpoint(source)
     for key, value in payload["actor"].items():
         torch.testing.assert_close(actor.state_dict()[key], value, rtol=0, atol=0)
     for key, value in loss.qvalue_network_params.items(True, True):
         stored = payload["qvalue"][".".join(key)]
         torch.testing.assert_close(value.data, stored, rtol=0, atol=0)
-        torch.testing.assert_close(loss.target_qvalue_network_params[key], stored, rtol=0, atol=0)
+        target = loss._modules["target_qvalue_network_params"][key]  # before any updater
+        torch.testing.assert_close(target, stored, rtol=0, atol=0)
 
 
 def run(script: str, run_dir: Path, source: Path):

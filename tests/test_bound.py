@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aptrl_torchrl.similarity.bound import FiniteMDP, optimal_q, policy_q, theorem2_sides
+from aptrl_torchrl.analysis.similarity.bound import FiniteMDP, optimal_q, policy_q, theorem2_sides
 
 
 def random_mdp(rng: np.random.Generator, S: int, A: int, sparsity: float, scale: float):

@@ -57,7 +57,7 @@ def test_own_source_critic_starts_from_the_checkpoint(checkpoint):
     """`APTLoss(source_critic="own")` loads the checkpoint's twin critic into the source critic
     and its target (the source keeps its own value estimates)."""
     from aptrl_torchrl import APTLoss, load_source_critic
-    from aptrl_torchrl.trainers.off_policy import make_actor_critic
+    from aptrl_torchrl.run import make_actor_critic
 
     path, env, _, sac = checkpoint
     source, _ = load_source(path, env)

@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from aptrl_torchrl.fourroom import (
+from aptrl_torchrl.analysis.fourroom import (
     LAYOUTS,
     FourRoom,
     q_learning,
     relative_transfer,
     source_advantage_map,
 )
-from aptrl_torchrl.similarity.bound import optimal_q
+from aptrl_torchrl.analysis.similarity.bound import optimal_q
 
 TASKS = {name: FourRoom.from_text(text) for name, text in LAYOUTS.items()}
 

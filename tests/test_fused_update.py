@@ -7,14 +7,15 @@ import contextlib
 import pytest
 import torch
 import torch.distributions.normal as normal_module
-from helpers import ACT, HIDDEN, OBS, action_spec, random_batch, small_actor, small_critic
+from helpers import HIDDEN, OBS, action_spec, random_batch, small_actor, small_critic
 from tensordict import TensorDict
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import SACLoss, SoftUpdate
 
 from aptrl_torchrl.models import make_actor
 from aptrl_torchrl.objectives import APTLoss
-from aptrl_torchrl.trainers.fused import FusedUpdate, TanhNormalSampler
+from aptrl_torchrl.objectives import functional as F
+from aptrl_torchrl.run.fused_update import FusedUpdate, action_box
 
 TOL = 1e-5
 LOSS_KEYS = ("loss_actor", "loss_qvalue", "loss_alpha")
@@ -192,7 +193,7 @@ def test_step_matches_adam_and_soft_update_of_the_torchrl_loss():
     loss = make_loss("apt")
     batch = random_batch(32, seed=4)
     updater = SoftUpdate(loss, tau=0.01)  # copies the critic into its target first
-    fused = FusedUpdate([loss], lr=1e-3, alpha_lr=1e-3, tau=0.01)
+    fused = FusedUpdate([loss], lr=1e-3, alpha_lr=1e-3, target_update_rate=0.01)
     optimizer = torch.optim.Adam(loss.parameters(), lr=1e-3)
     _, draws, _ = eager(loss, batch)  # gradients in the loss's .grad
     optimizer.step()
@@ -244,13 +245,13 @@ def test_unsupported_options_raise():
 
 
 @pytest.mark.parametrize("bounds", [(-1.0, 1.0), (-0.4, 2.0)])
-def test_sampler_acts_like_the_actor(bounds):
-    """The fast path's collection policy draws the actor's TanhNormal sample for the same noise."""
+def test_fast_acting_draws_the_actors_sample(bounds):
+    """The fused updater's acting formula gives the actor's TanhNormal draw for the same noise."""
     actor = small_actor(0, *bounds)
     obs = torch.randn(5, OBS)
     draws: list[torch.Tensor] = []
     with recorded_noise(draws), set_exploration_type(ExplorationType.RANDOM):
-        action = actor(TensorDict({"observation": obs}, [5]))["action"]
-    sampled = TanhNormalSampler(actor)(obs, eps=draws[0])
-    torch.testing.assert_close(sampled, action, atol=1e-6, rtol=1e-6)
-    assert TanhNormalSampler(actor)(obs).shape == (5, ACT)
+        out = actor(TensorDict({"observation": obs}, [5]))
+    centre, half_range = action_box(actor)
+    sampled = F.tanh_normal_action(out["loc"], out["scale"], draws[0], centre, half_range)
+    torch.testing.assert_close(sampled, out["action"], atol=1e-6, rtol=1e-6)

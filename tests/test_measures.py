@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from aptrl_torchrl.measures import (
+from aptrl_torchrl.analysis.measures import (
     NEVER,
     Curve,
     align,

@@ -1,102 +1,116 @@
-"""RelativeTransferHook: lockstep scratch SAC, reference mode, checkpoint round trip."""
+"""tau against scratch SAC: a sibling run in the Driver, a finished reference run, and the
+torchrl-native `RelativeTransferHook` on a plain `torchrl.trainers.Trainer`."""
 
 from __future__ import annotations
 
-from pathlib import Path
+import math
+import warnings
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
+from test_driver import SAC, TASK, sac_run, settings
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.objectives import SoftUpdate
+from torchrl.trainers import Trainer
 
-from aptrl_torchrl.trainers.hooks import MetricsTable
-from aptrl_torchrl.trainers.off_policy import build_learner, build_sac_loss
-from aptrl_torchrl.trainers.relative_transfer import RelativeTransferHook
-
-ROOT = Path(__file__).resolve().parents[1]
-TINY = [
-    "model.hidden=[16,16]",
-    "collector.total_frames=300",
-    "collector.frames_per_batch=50",
-    "collector.init_random_frames=100",
-    "buffer.batch_size=16",
-    "eval.interval=100",
-    "eval.episodes=1",
-    "eval.max_steps=50",
-    "progress_bar=false",
-]
-
-
-@pytest.fixture
-def cfg():
-    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
-        return compose("sac", TINY)
+from aptrl_torchrl import make_env
+from aptrl_torchrl.analysis.relative_transfer import TauOptions, relative_transfer_row
+from aptrl_torchrl.run import (
+    Driver,
+    EvaluationHook,
+    RelativeTransferHook,
+    ReplayBufferHook,
+    Run,
+    build_apt_loss,
+    make_updater,
+)
+from aptrl_torchrl.run.evaluation import Evaluator
+from aptrl_torchrl.run.metrics import MetricsTable
 
 
-def learner(cfg, run_dir: Path, seed: int):
-    return build_learner(cfg, run_dir, lambda env: build_sac_loss(cfg, env), "sac", seed=seed)
+def test_tau_row_subtracts_the_baseline_at_the_runs_last_frame():
+    rows = [{"frames": 0.0, "eval_return": 1.0}, {"frames": 100.0, "eval_return": 5.0}]
+    base = [{"frames": 0.0, "eval_return": 0.0}, {"frames": 200.0, "eval_return": 4.0}]
+    row = relative_transfer_row(rows, base, TauOptions(threshold=3.0))
+    assert row["baseline_return"] == pytest.approx(2.0)  # interpolated at 100 frames
+    assert row["tau_return"] == pytest.approx(3.0)
+    assert row["tau_auc"] == pytest.approx(3.0 - 1.0)  # mean returns over [0, 100]
+    # the run reaches 3 at its eval at 100 frames; the baseline never does within [0, 100]
+    assert row["tau_n_threshold"] == -math.inf
+    assert math.isnan(relative_transfer_row(rows, base)["tau_n_threshold"])  # no threshold
 
 
-def live_run(cfg, run_dir: Path):
-    main, scratch = learner(cfg, run_dir, 0), learner(cfg, run_dir / "scratch", 1)
-    main.evaluation.register(main.trainer)
-    hook = RelativeTransferHook.live(main.evaluation, scratch, run_dir, threshold=-5.0)
-    hook.register(main.trainer)
-    main.trainer.train()
-    return main, scratch, hook
-
-
-def test_live_learners_end_at_equal_frames_and_updates(cfg, tmp_path):
-    main, scratch, hook = live_run(cfg, tmp_path)
-    assert main.trainer.collected_frames == scratch.trainer.collected_frames == 300
-    assert main.trainer._optim_count == scratch.trainer._optim_count == 250
-    main_rows, scratch_rows = main.evaluation.table.rows(), scratch.evaluation.table.rows()
+def test_sibling_runs_give_tau_at_every_evaluation(tmp_path):
+    main, scratch = sac_run(tmp_path, 0), sac_run(tmp_path / "scratch", 1000)
+    hook = RelativeTransferHook.sibling(main, scratch)
+    driver = Driver([make_updater([main]), make_updater([scratch], fast=False)], [hook], False)
+    main_result, _ = driver.train()
+    main_rows, scratch_rows = main.rows(), scratch.rows()
     assert [r["frames"] for r in main_rows] == [r["frames"] for r in scratch_rows]
+    assert main_rows[-1]["updates"] == scratch_rows[-1]["updates"] == 200
     tau_rows = MetricsTable(tmp_path / "tau.csv").rows()
     assert [r["frames"] for r in tau_rows] == [r["frames"] for r in main_rows]
-    last = tau_rows[-1]
-    assert last["tau_return"] == pytest.approx(
+    assert tau_rows[-1]["tau_return"] == pytest.approx(
         main_rows[-1]["eval_return"] - scratch_rows[-1]["eval_return"]
     )
-    assert last["baseline_return"] == pytest.approx(scratch_rows[-1]["eval_return"])
-    assert hook.summary()["tau_return"] == pytest.approx(last["tau_return"])
-    # different training seeds: different weights
-    a = main.loss.actor_network_params.flatten_keys()
-    b = scratch.loss.actor_network_params.flatten_keys()
-    assert any(not torch.equal(a[k], b[k]) for k in a.keys())
+    assert main_result.summary["tau_return"] == pytest.approx(tau_rows[-1]["tau_return"])
 
 
-def test_state_dict_round_trip_resumes_the_scratch_learner(cfg, tmp_path):
-    main, scratch, hook = live_run(cfg, tmp_path / "a")
-    state = hook.state_dict()
-    fresh_main = learner(cfg, tmp_path / "b", 0)
-    fresh_scratch = learner(cfg, tmp_path / "b" / "scratch", 5)
-    resumed = RelativeTransferHook.live(fresh_main.evaluation, fresh_scratch, tmp_path / "b")
-    resumed.load_state_dict(state)
-    assert fresh_scratch.trainer.collected_frames == 300
-    assert fresh_scratch.trainer._optim_count == 250
-    assert len(fresh_scratch.buffer) == len(scratch.buffer) == 300
-    old = scratch.loss.state_dict()
-    for key, value in fresh_scratch.loss.state_dict().items():
-        torch.testing.assert_close(value, old[key])
-    resumed.advance()  # it goes on from where it stopped
-    assert fresh_scratch.trainer.collected_frames == 350
-    assert fresh_scratch.trainer._optim_count == 300
-
-
-def test_reference_mode_reads_a_finished_run(cfg, tmp_path):
-    _, scratch, _ = live_run(cfg, tmp_path / "live")
-    main = learner(cfg, tmp_path / "ref", 2)
-    main.evaluation.register(main.trainer)
-    hook = RelativeTransferHook.reference(
-        main.evaluation, tmp_path / "live" / "scratch", tmp_path / "ref"
-    )
-    hook.register(main.trainer)
-    main.trainer.train()
-    rows = MetricsTable(tmp_path / "ref" / "tau.csv").rows()
-    base = scratch.evaluation.table.rows()
-    mine = main.evaluation.table.rows()
+def test_reference_mode_reads_a_finished_run(tmp_path):
+    baseline = sac_run(tmp_path / "baseline", 5)
+    Driver([make_updater([baseline])], progress_bar=False).train()
+    main = sac_run(tmp_path / "main", 2)
+    hook = RelativeTransferHook.reference(main, tmp_path / "baseline")
+    Driver([make_updater([main])], [hook], progress_bar=False).train()
+    rows = MetricsTable(tmp_path / "main" / "tau.csv").rows()
     assert rows[-1]["tau_return"] == pytest.approx(
-        mine[-1]["eval_return"] - base[-1]["eval_return"]
+        main.rows()[-1]["eval_return"] - baseline.rows()[-1]["eval_return"]
     )
     with pytest.raises(FileNotFoundError):
-        RelativeTransferHook.reference(main.evaluation, tmp_path / "nothing", tmp_path)
+        RelativeTransferHook.reference(main, tmp_path / "nothing")
+
+
+def test_apt_loss_in_a_plain_torchrl_trainer_with_live_tau(tmp_path):
+    """`APTLoss` trains in torchrl's own `Trainer`; the tau hook steps a scratch-SAC `Run` in
+    lockstep (same frames and updates) and writes tau at every evaluation."""
+    from helpers import untrained_halfcheetah_checkpoint
+
+    source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt")
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, source, SAC)
+    warnings.filterwarnings("ignore", message=".*OptimizationStepper.*", category=FutureWarning)
+    trainer = Trainer(
+        collector=Collector(
+            env, actor, frames_per_batch=50, total_frames=250, init_random_frames=100
+        ),
+        total_frames=250,
+        frame_skip=1,
+        optim_steps_per_batch=50,
+        loss_module=loss,
+        optimizer=torch.optim.Adam(loss.parameters(), lr=3e-4),
+        progress_bar=False,
+    )
+    buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(1000), batch_size=16)
+    ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
+    target_update = SoftUpdate(loss, tau=0.005)
+    trainer.register_op("post_optim", target_update.step)
+    s = settings(0)
+    evaluator = Evaluator(
+        make_env(TASK, seed=s.eval.seed), actor, MetricsTable(tmp_path / "metrics.csv"), s.eval
+    )
+    evaluation = EvaluationHook(evaluator, s.eval.interval)
+    evaluation.register(trainer)
+    scratch = sac_run(tmp_path / "scratch", 1000)
+    hook = RelativeTransferHook.live(evaluation, scratch, tmp_path)
+    hook.register(trainer)
+    trainer.train()
+    assert scratch.frames == trainer.collected_frames == 250
+    assert scratch.updates == trainer._optim_count == 150 + 50  # scratch starts at its warm-up
+    main_rows = evaluation.table.rows()
+    tau_rows = MetricsTable(tmp_path / "tau.csv").rows()
+    assert [r["frames"] for r in tau_rows] == [r["frames"] for r in main_rows]
+    assert tau_rows[-1]["tau_return"] == pytest.approx(
+        main_rows[-1]["eval_return"] - scratch.rows()[-1]["eval_return"]
+    )
+    assert isinstance(scratch, Run)

@@ -10,7 +10,7 @@ from torchrl.modules import MLP, ValueOperator
 from torchrl.objectives import ClipPPOLoss
 
 from aptrl_torchrl.objectives import tanh_normal_log_prob
-from aptrl_torchrl.objectives.repaint import REPAINTLoss
+from aptrl_torchrl.objectives.repaint_loss import REPAINTLoss
 
 
 def value_net():

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import importlib.util
 import signal
 import subprocess
 import sys
@@ -15,6 +14,7 @@ from hydra import compose, initialize_config_dir
 
 from aptrl_torchrl import list_tasks, load_source, make_env
 from aptrl_torchrl.checkpoint import resolve_source
+from aptrl_torchrl.run import build_apt_loss
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = [
@@ -119,25 +119,21 @@ def test_apt_refuses_a_source_of_another_robot(sac_runs, tmp_path):
     assert "observation_shape is [27] in the checkpoint but [17] in the env" in done.stderr
 
 
-def load_script(name: str):
-    spec = importlib.util.spec_from_file_location(name, ROOT / "trainers" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.parametrize("task", list_tasks())
 def test_both_configs_accept_every_task(sac_runs, task):
+    """Every task name goes through the configs into the typed settings and an APT-RL loss."""
+    import hydra_settings
+
     robot = task.split("/")[0]
-    apt = load_script("apt")
+    source = f"{sac_runs[robot][0]}/checkpoint.pt"
     with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
         sac_cfg = compose("sac", [f"task={task}", *TINY])
-        apt_cfg = compose(
-            "apt", [f"task={task}", f"source={sac_runs[robot][0]}/checkpoint.pt", *TINY]
-        )
+        apt_cfg = compose("apt", [f"task={task}", f"source={source}", *TINY])
     assert sac_cfg.task == apt_cfg.task == task
+    assert hydra_settings.run_settings(apt_cfg, 0, "apt").task == task
     env = make_env(apt_cfg.task)
-    loss, actor = apt.build_apt_loss(apt_cfg, env)
+    options = hydra_settings.apt_options(apt_cfg)
+    loss, actor = build_apt_loss(env, source, hydra_settings.sac_settings(apt_cfg), **options)
     assert loss.source_actor_network is not None and actor is not None
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from aptrl_torchrl.similarity import (
+from aptrl_torchrl.analysis.similarity import (
     TaskModels,
     TrainConfig,
     collect_random_transitions,

@@ -1,64 +1,84 @@
-"""APT-RL on a target task: `python trainers/apt.py task=halfcheetah/damping/T2 loss.beta=1.0`."""
+"""APT-RL on a target task: `python trainers/apt.py task=halfcheetah/damping/T2 loss.beta=1.0`.
+
+With `tau.mode=live` (default) every APT-RL run has a scratch-SAC sibling run (`<run>/scratch`)
+in the same driver, and tau is computed from the two runs' metrics at each evaluation; with
+`baseline=<run folder>`, against that finished run.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import hydra
-from hydra.core.hydra_config import HydraConfig
+import torch
+from hydra_settings import (
+    apt_options,
+    build_runs,
+    output_folder,
+    print_results,
+    run_folders,
+    sac_settings,
+    seeds_of,
+    source_path,
+    tau_options,
+)
 from omegaconf import DictConfig
 
-from aptrl_torchrl.trainers.ensemble import fused_driver, print_results, train_runs
-from aptrl_torchrl.trainers.off_policy import (
-    Learner,
-    RunSpec,
+from aptrl_torchrl.run import (
+    Driver,
+    RelativeTransferHook,
     build_apt_loss,
-    build_learner,
     build_sac_loss,
+    make_updater,
 )
-from aptrl_torchrl.trainers.relative_transfer import RelativeTransferHook
 
 DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
 
 
-def relative_transfer_hooks(learner: Learner) -> list[RelativeTransferHook]:
-    """The tau hook: reference mode with `baseline=`, else live unless `tau.mode=off`."""
-    cfg, run_dir = learner.cfg, learner.run_dir
-    options = {k: cfg.tau[k] for k in ("threshold", "last_k", "tolerance")}
-    if cfg.baseline is not None:
-        baseline = Path(hydra.utils.to_absolute_path(cfg.baseline))
-        return [RelativeTransferHook.reference(learner.evaluation, baseline, run_dir, **options)]
-    if cfg.tau.mode == "off":
-        return []
-    if cfg.tau.mode != "live":
-        raise ValueError(f"tau.mode must be live or off, got {cfg.tau.mode!r}.")
-    seed = cfg.seed + 1000 if cfg.tau.scratch_seed is None else cfg.tau.scratch_seed
-    fast = bool(cfg.get("fast") or cfg.get("seeds"))
-    scratch = build_learner(
-        cfg,
-        run_dir / "scratch",
-        lambda env: build_sac_loss(cfg, env),
-        "sac",
-        seed=seed,
-        fast_policy=fast,
-    )
-    stepper = fused_driver([scratch]) if fast else None  # the fast path for scratch SAC too
-    return [RelativeTransferHook.live(learner.evaluation, scratch, run_dir, stepper, **options)]
+def scratch_seeds(cfg: DictConfig, seeds: list[int]) -> list[int]:
+    """The siblings' training seeds: `tau.scratch_seed` (+ k for the k-th run), or seed + 1000."""
+    if cfg.tau.scratch_seed is None:
+        return [seed + 1000 for seed in seeds]
+    return [int(cfg.tau.scratch_seed) + k for k in range(len(seeds))]
 
 
 @hydra.main(config_path="config", config_name="apt", version_base=None)
 def main(cfg: DictConfig) -> None:
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
-    spec = RunSpec(
+    if cfg.tau.mode not in ("live", "off"):
+        raise ValueError(f"tau.mode must be live or off, got {cfg.tau.mode!r}.")
+    torch.set_num_threads(cfg.threads)
+    source, sac, options = source_path(cfg), sac_settings(cfg), apt_options(cfg)
+    label = "apt" if options["beta"] == "advantage" else f"apt-beta{options['beta']:g}"
+    seeds, folders = seeds_of(cfg), run_folders(cfg, output_folder())
+    runs = build_runs(
         cfg,
-        run_dir,
-        lambda env: build_apt_loss(cfg, env),
-        "apt" if cfg.loss.beta == "advantage" else f"apt-beta{float(cfg.loss.beta):g}",
-        tracked_scalars=DIAGNOSTICS,
-        extra_hooks=relative_transfer_hooks,
+        label,
+        lambda env: build_apt_loss(env, source, sac, **options),
+        folders,
+        seeds,
+        tracked=DIAGNOSTICS,
+        source_eval=True,
     )
-    results = train_runs(spec)
-    print_results(results)
+    updaters, hooks = [make_updater(runs, cfg.fast)], []
+    if cfg.baseline is not None:
+        baseline = Path(hydra.utils.to_absolute_path(cfg.baseline))
+        hooks = [RelativeTransferHook.reference(run, baseline, tau_options(cfg)) for run in runs]
+    elif cfg.tau.mode == "live":
+        scratch = build_runs(
+            cfg,
+            "sac",
+            lambda env: build_sac_loss(env, sac),
+            [folder / "scratch" for folder in folders],
+            scratch_seeds(cfg, seeds),
+            wandb=False,
+        )
+        updaters.append(make_updater(scratch, cfg.fast))
+        hooks = [
+            RelativeTransferHook.sibling(run, sibling, tau_options(cfg))
+            for run, sibling in zip(runs, scratch, strict=True)
+        ]
+    results = Driver(updaters, hooks, progress_bar=cfg.progress_bar).train()
+    print_results(results[: len(runs)])
 
 
 if __name__ == "__main__":

@@ -2,32 +2,36 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import hydra
-from hydra.core.hydra_config import HydraConfig
+import torch
+from hydra_settings import (
+    build_runs,
+    output_folder,
+    print_results,
+    run_folders,
+    sac_settings,
+    seeds_of,
+    source_path,
+)
 from omegaconf import DictConfig
 
-from aptrl_torchrl.trainers.ensemble import print_results, train_runs
-from aptrl_torchrl.trainers.off_policy import (
-    RunSpec,
-    build_source_sac_loss,
-    source_from_config,
-)
+from aptrl_torchrl.run import Driver, build_source_sac_loss, make_updater
 
 
-def run(cfg: DictConfig, algorithm: str) -> None:
+def train_from_source(cfg: DictConfig, algorithm: str) -> None:
     """SAC on `cfg.task` from the source checkpoint; shared with `trainers/zeroshot.py`."""
-    path = source_from_config(cfg)
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
-    spec = RunSpec(cfg, run_dir, lambda env: build_source_sac_loss(cfg, env, path), algorithm)
-    results = train_runs(spec)
-    print_results(results)
+    torch.set_num_threads(cfg.threads)
+    source, sac = source_path(cfg), sac_settings(cfg)
+    folders = run_folders(cfg, output_folder())
+    runs = build_runs(
+        cfg, algorithm, lambda env: build_source_sac_loss(env, source, sac), folders, seeds_of(cfg)
+    )
+    print_results(Driver([make_updater(runs, cfg.fast)], progress_bar=cfg.progress_bar).train())
 
 
 @hydra.main(config_path="config", config_name="finetune", version_base=None)
 def main(cfg: DictConfig) -> None:
-    run(cfg, "finetune")
+    train_from_source(cfg, "finetune")
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from aptrl_torchrl.fourroom import (  # noqa: E402
+from aptrl_torchrl.analysis.fourroom import (  # noqa: E402
     LAYOUTS,
     FourRoom,
     relative_transfer,

@@ -16,7 +16,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from aptrl_torchrl.trainers.hooks import MetricsTable  # noqa: E402
+from aptrl_torchrl.run.metrics import MetricsTable  # noqa: E402
 
 PANELS = (
     ("beta", "beta_t (mean since the previous eval)"),

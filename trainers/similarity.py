@@ -12,7 +12,7 @@ import torch
 from omegaconf import DictConfig
 from tqdm import tqdm
 
-from aptrl_torchrl.similarity import VARIANTS, TaskModels, TrainConfig, similarity
+from aptrl_torchrl.analysis.similarity import VARIANTS, TaskModels, TrainConfig, similarity
 from aptrl_torchrl.tasks import LEVELS
 
 matplotlib.use("Agg")

@@ -24,7 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from aptrl_torchrl.measures import (  # noqa: E402
+from aptrl_torchrl.analysis.measures import (  # noqa: E402
     HIGHER_IS_BETTER,
     MEASURES,
     Curve,
@@ -34,8 +34,8 @@ from aptrl_torchrl.measures import (  # noqa: E402
     tau,
     tau_curve,
 )
-from aptrl_torchrl.trainers.hooks import MetricsTable  # noqa: E402
-from aptrl_torchrl.trainers.relative_transfer import curve_of  # noqa: E402
+from aptrl_torchrl.analysis.relative_transfer import curve_of  # noqa: E402
+from aptrl_torchrl.run.metrics import MetricsTable  # noqa: E402
 
 
 def read_run(run_dir: Path) -> tuple[str, Curve]:

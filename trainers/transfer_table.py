@@ -24,8 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
-from aptrl_torchrl.measures import Curve, rho  # noqa: E402
-from aptrl_torchrl.trainers.hooks import MetricsTable  # noqa: E402
+from aptrl_torchrl.analysis.measures import Curve, rho  # noqa: E402
+from aptrl_torchrl.run.metrics import MetricsTable  # noqa: E402
 
 BASELINE = "sac"
 ORDER = [BASELINE, "apt", "apt_authors_loss", "apt_shared", "finetune"]

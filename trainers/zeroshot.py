@@ -6,7 +6,7 @@ python trainers/zeroshot.py task=halfcheetah/damping/T2 source=checkpoints/halfc
 from __future__ import annotations
 
 import hydra
-from finetune import run
+from finetune import train_from_source
 from omegaconf import DictConfig
 
 
@@ -14,7 +14,7 @@ from omegaconf import DictConfig
 def main(cfg: DictConfig) -> None:
     if cfg.optim.utd != 0:
         raise ValueError("Zero-shot transfer never updates: keep optim.utd=0.")
-    run(cfg, "zeroshot")
+    train_from_source(cfg, "zeroshot")
 
 
 if __name__ == "__main__":

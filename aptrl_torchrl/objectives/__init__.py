@@ -1,6 +1,6 @@
 """TorchRL loss modules for transfer RL."""
 
-from .apt import APTLoss, tanh_normal_log_prob
-from .repaint import REPAINTLoss
+from .apt_loss import APTLoss, tanh_normal_log_prob
+from .repaint_loss import REPAINTLoss
 
 __all__ = ["APTLoss", "REPAINTLoss", "tanh_normal_log_prob"]

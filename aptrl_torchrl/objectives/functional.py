@@ -35,16 +35,24 @@ def normal_log_prob(u: Tensor, loc: Tensor, scale: Tensor) -> Tensor:
     return -((u - loc) ** 2) / (2 * scale**2) - scale.log() - HALF_LOG_2PI
 
 
+def tanh_normal_action(
+    loc: Tensor, scale: Tensor, noise: Tensor, centre: Tensor, half_range: Tensor
+) -> Tensor:
+    """TanhNormal's draw a = centre + half_range * tanh(loc + scale * noise), kept inside the
+    open box as torchrl's `TanhNormal` keeps it."""
+    y = torch.tanh(loc + noise * scale).clamp(-1 + ACTION_EPS, 1 - ACTION_EPS)
+    return y * half_range + centre
+
+
 def tanh_normal_rsample(
     loc: Tensor, scale: Tensor, noise: Tensor, centre: Tensor, half_range: Tensor
 ) -> tuple[Tensor, Tensor]:
-    """TanhNormal's reparametrised action a = centre + half_range * tanh(loc + scale * noise)
-    and log pi(a|s), scored at the pre-tanh value as torchrl's `compute_rsample_log_prob`."""
+    """TanhNormal's reparametrised action (`tanh_normal_action`) and log pi(a|s), scored at
+    the pre-tanh value as torchrl's `compute_rsample_log_prob`."""
     u = loc + noise * scale
-    y = torch.tanh(u).clamp(-1 + ACTION_EPS, 1 - ACTION_EPS)
     log_det = 2 * (LOG_2 - u - F.softplus(-2 * u)) + half_range.log()
     log_prob = (normal_log_prob(u, loc, scale) - log_det).sum(-1)
-    return y * half_range + centre, log_prob
+    return tanh_normal_action(loc, scale, noise, centre, half_range), log_prob
 
 
 def tanh_normal_log_prob_at(

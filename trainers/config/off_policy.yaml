@@ -7,7 +7,8 @@ task: halfcheetah/damping/source
 seed: 0
 seeds: null             # e.g. [0,1,2,3]: K runs in one process, one fused update
 fast: true              # the fused ensemble update (same loss functions as the torchrl
-                        # losses); false: torchrl's Trainer with the loss modules (reference)
+                        # losses); false: each run's torchrl loss, eagerly (reference)
+device: cpu             # cpu | cuda | auto (cuda when available): networks, losses, buffers
 threads: 1              # torch intra-op threads
 progress_bar: true
 log_interval: 1000      # frames between loss logs
@@ -16,7 +17,7 @@ model:
   hidden: [200, 200, 200, 200]
 loss:
   gamma: 0.99
-  tau: 0.005            # SoftUpdate rate of the target critic
+  target_update_rate: 0.005  # Polyak rate of the target critics (SoftUpdate's tau)
   loss_function: l2
   alpha_init: 0.2       # the paper gives no temperature: SAC's usual 0.2, auto-tuned
   fixed_alpha: false

@@ -8,6 +8,7 @@
 task: halfcheetah/damping/T2
 source: null            # a checkpoint; null: the shipped checkpoints/<robot>_source.pt
 seed: 0
+device: cpu             # cpu | cuda | auto
 threads: 1
 progress_bar: true
 log_interval: 2048

@@ -39,8 +39,7 @@ from torchrl.objectives import SACLoss
 from torchrl.objectives.value import TD0Estimator
 
 from ..objectives import functional as F
-from ..objectives.apt import APTLoss
-from ..objectives.functional import ACTION_EPS
+from ..objectives.apt_loss import APTLoss
 
 
 def _linear_leaves(params: TensorDictBase, single: bool) -> list[tuple[Tensor, Tensor]]:
@@ -104,39 +103,16 @@ class EnsembleMLP(nn.Module):
             start += count
 
 
-class TanhNormalSampler(nn.Module):
-    """Acting with a `make_actor` policy without building its distribution: the fast path's
-    collection policy (about half the time per call of the `ProbabilisticActor`).
-
-    observation -> tanh(loc + scale * eps) mapped into the action box, the draw `TanhNormal`'s
-    `rsample` makes with the same eps; the actor's own network, so it always acts with the
-    actor's current weights. Wrap it with `TensorDictModule(..., ["observation"], ["action"])`.
-    """
-
-    def __init__(self, actor: nn.Module) -> None:
-        super().__init__()
-        self.net = next(m for m in actor.modules() if isinstance(m, nn.Sequential))
-        _register_action_box(self, actor)
-
-    def forward(self, observation: Tensor, eps: Tensor | None = None) -> Tensor:
-        with torch.no_grad():
-            loc, scale = self.net(observation)
-            eps = torch.randn_like(loc) if eps is None else eps
-            y = torch.tanh(loc + eps * scale).clamp(-1 + ACTION_EPS, 1 - ACTION_EPS)
-            return y * self.half_range + self.centre
-
-
-def _register_action_box(module: nn.Module, actor: nn.Module) -> None:
-    """`module.centre` and `module.half_range` of the action box of a TanhNormal `make_actor`
-    policy, as buffers; refuses other actors."""
+def action_box(actor: nn.Module) -> tuple[Tensor, Tensor]:
+    """(centre, half_range) of the action box of a TanhNormal `make_actor` policy; refuses
+    other actors."""
     dist_module = next(m for m in actor.modules() if hasattr(m, "distribution_kwargs"))
     kwargs = dist_module.distribution_kwargs
     if dist_module.distribution_class is not TanhNormal or kwargs.get("tanh_loc"):
         raise NotImplementedError("The fast path implements TanhNormal actors (tanh_loc off).")
     low = torch.as_tensor(kwargs.get("low", -1.0), dtype=torch.float32)
     high = torch.as_tensor(kwargs.get("high", 1.0), dtype=torch.float32)
-    module.register_buffer("centre", (high + low) / 2)
-    module.register_buffer("half_range", (high - low) / 2)
+    return (high + low) / 2, (high - low) / 2
 
 
 # APTLoss options that every run of one ensemble must share
@@ -161,7 +137,7 @@ class FusedUpdate(nn.Module):
             the source actor and its own critic (Algorithm `alg:apt_rl`'s alpha_S).
         gamma: TD(0) discount; None (default) takes the losses' value estimator's, and a
             different one raises.
-        tau: Polyak rate of the target critics (`SoftUpdate`).
+        target_update_rate: Polyak rate of the target critics (`SoftUpdate`'s tau).
         seeds: one seed per run for its own generator of the actors' sampling noise.
     """
 
@@ -173,7 +149,7 @@ class FusedUpdate(nn.Module):
         alpha_lr: float,
         source_lr: float | None = None,
         gamma: float | None = None,
-        tau: float = 0.005,
+        target_update_rate: float = 0.005,
         seeds: Sequence[int] | None = None,
     ) -> None:
         super().__init__()
@@ -186,14 +162,19 @@ class FusedUpdate(nn.Module):
             )
         gamma = estimator_gamma
         self.losses = list(losses)
+        for loss in self.losses:  # FusedUpdate updates the targets, as torchrl's SoftUpdate would
+            for name in loss._has_update_associated:
+                loss._has_update_associated[name] = True
         self.k = len(losses)
         self.apt = isinstance(first, APTLoss)
-        self.gamma, self.tau = gamma, tau
+        self.gamma, self.target_update_rate = gamma, target_update_rate
         self.loss_function = first.loss_function
         self.min_log_alpha, self.max_log_alpha = first.min_log_alpha, first.max_log_alpha
         actor = first.actor_network
         self.head = next(m for m in actor.modules() if isinstance(m, NormalParamExtractor))
-        _register_action_box(self, actor)
+        centre, half_range = action_box(actor)
+        self.register_buffer("centre", centre.cpu())
+        self.register_buffer("half_range", half_range.cpu())
         self.register_buffer("target_entropy", first.target_entropy.detach().clone())
 
         self.networks: list[str] = []
@@ -443,10 +424,14 @@ class FusedUpdate(nn.Module):
         total.backward()
         self.optimizer.step()
         with torch.no_grad():
-            torch._foreach_lerp_(self.target_critic.weights(), self.critic.weights(), self.tau)
+            torch._foreach_lerp_(
+                self.target_critic.weights(), self.critic.weights(), self.target_update_rate
+            )
             if self.own_source_critic:
                 torch._foreach_lerp_(
-                    self.target_source_critic.weights(), self.source_critic.weights(), self.tau
+                    self.target_source_critic.weights(),
+                    self.source_critic.weights(),
+                    self.target_update_rate,
                 )
         if self.apt:
             self.num_updates += 1

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import torch
 from torchrl.collectors import Collector, RandomPolicy
 
-from ..tasks import make_env
+from ...tasks import make_env
 from .models import (
     DynamicsModel,
     RewardModel,

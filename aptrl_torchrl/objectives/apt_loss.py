@@ -212,11 +212,9 @@ class APTLoss(SACLoss):
             self._vmap_source_qnetworkN0 = _vmap_func(
                 self.source_qvalue_network, (None, 0), randomness=self.vmap_randomness
             )
-            if source_qvalue_params is not None:
-                for params in (
-                    self.source_qvalue_network_params,
-                    self.target_source_qvalue_network_params,
-                ):
+            if source_qvalue_params is not None:  # the target starts equal to the critic
+                target = self._modules["target_source_qvalue_network_params"]
+                for params in (self.source_qvalue_network_params, target):
                     params.data.update_(source_qvalue_params)
 
     # -- keys -----------------------------------------------------------------------------

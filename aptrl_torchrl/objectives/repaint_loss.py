@@ -26,7 +26,7 @@ from tensordict.nn import ProbabilisticTensorDictSequential, TensorDictModule
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import ClipPPOLoss
 
-from .apt import tanh_normal_log_prob
+from .apt_loss import tanh_normal_log_prob
 
 
 class REPAINTLoss(ClipPPOLoss):

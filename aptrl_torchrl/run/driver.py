@@ -1,0 +1,218 @@
+"""`Driver`: the training loop, once, for N runs in one process.
+
+Each run belongs to one updater (`updaters.py`); all runs step in lockstep, batch by batch:
+
+1. collect: the runs' envs step as one torchrl `SerialEnv`; each frame, every updater writes
+   its runs' actions in one call (the fused updater: one batched actor call for all its runs);
+2. observe: each run's batch goes to its updater (its replay buffer);
+3. update: every updater does its round of updates (after the warm-up);
+4. evaluate, when due: the updaters write their weights into the torchrl modules, every run
+   is evaluated, logged and checkpointed, then the tau hooks read the runs' metrics.
+
+Scratch SAC next to APT-RL is a sibling run in the same driver (its own updater), so tau is
+read from two runs' metrics at each evaluation. Ctrl-C or SIGTERM stops after the current
+batch and still writes every run's final evaluation, checkpoint and summary.
+"""
+
+from __future__ import annotations
+
+import signal
+import time
+from collections import defaultdict
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import torch
+from tensordict import TensorDictBase
+from torchrl.envs import SerialEnv
+from tqdm import tqdm
+
+from .run import Run, RunResult
+from .updaters import Updater
+
+
+def train_interruptibly(train: Callable[[], None], request_stop: Callable[[], None]) -> bool:
+    """Run `train()`; Ctrl-C or SIGTERM asks it to stop after the current batch.
+
+    The first signal calls `request_stop()`, so training ends between two batches, never inside
+    an update; a second signal interrupts at once. Returns whether a stop was requested.
+    """
+    requested = []
+
+    def handler(signum: int, frame: Any) -> None:
+        if requested:
+            raise KeyboardInterrupt
+        requested.append(signum)
+        request_stop()
+
+    previous = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        train()
+    except KeyboardInterrupt:
+        requested.append(signal.SIGINT)
+    finally:
+        for sig, old_handler in previous.items():
+            signal.signal(sig, old_handler)
+    return bool(requested)
+
+
+class Driver:
+    """Steps the runs of `updaters` together; `relative_transfer` hooks compute tau.
+
+    `timings` accumulates seconds spent collecting (`env`: env steps and acting), in the replay
+    buffers (`buffer`), in the updates (`update`) and in evaluations (`eval`).
+    """
+
+    def __init__(
+        self,
+        updaters: Sequence[Updater],
+        relative_transfer: Sequence[Any] = (),
+        progress_bar: bool = True,
+    ) -> None:
+        self.updaters = list(updaters)
+        self.runs: list[Run] = [run for updater in self.updaters for run in updater.runs]
+        self._check(self.runs)
+        self.relative_transfer = list(relative_transfer)
+        self.progress_bar = progress_bar
+        collect = self.runs[0].settings.collect
+        self.total_frames, self.frames_per_batch = collect.total_frames, collect.frames_per_batch
+        envs = [run.env for run in self.runs]
+        self.env = SerialEnv(len(envs), [lambda env=env: env for env in envs])
+        self._state: TensorDictBase | None = None
+        self.timings: dict[str, float] = defaultdict(float)
+        self.stop_requested = False
+
+    @staticmethod
+    def _check(runs: Sequence[Run]) -> None:
+        if not runs:
+            raise ValueError("A Driver needs at least one run.")
+        first = runs[0].settings
+        for run in runs[1:]:
+            s = run.settings
+            if (s.collect.total_frames, s.collect.frames_per_batch) != (
+                first.collect.total_frames,
+                first.collect.frames_per_batch,
+            ) or s.eval.interval != first.eval.interval:
+                raise ValueError(
+                    "Runs of one driver step in lockstep: they need equal total_frames, "
+                    f"frames_per_batch and eval interval ({runs[0]} and {run} differ)."
+                )
+        folders = [run.folder.resolve() for run in runs]
+        if len(set(folders)) != len(folders):
+            raise ValueError(f"Each run needs its own folder, got {folders}.")
+
+    @property
+    def frames(self) -> int:
+        return min(run.frames for run in self.runs)
+
+    def request_stop(self) -> None:
+        """Stop `train` after the current batch (Ctrl-C, SIGTERM)."""
+        self.stop_requested = True
+
+    # -- one batch ------------------------------------------------------------------------
+    def _act(self, tensordict: TensorDictBase) -> TensorDictBase:
+        if len(self.updaters) == 1:
+            return self.updaters[0].act(tensordict)
+        actions, start = [], 0
+        for updater in self.updaters:
+            count = len(updater.runs)
+            actions.append(updater.act(tensordict[start : start + count])["action"])
+            start += count
+        tensordict["action"] = torch.cat(actions)
+        return tensordict
+
+    def collect(self, frames: int) -> TensorDictBase:
+        """`frames` steps of every run's env: the transitions [N, frames]."""
+        if self._state is None:
+            self._state = self.env.reset()
+        steps = []
+        for _ in range(frames):
+            transition, self._state = self.env.step_and_maybe_reset(self._act(self._state))
+            steps.append(transition)
+        return torch.stack(steps, dim=1)
+
+    def step(self) -> None:
+        """One collected batch per run, its updates, and the evaluations that are due."""
+        clock = time.perf_counter()
+        batch = self.collect(self.frames_per_batch)
+        now = time.perf_counter()
+        self.timings["env"], clock = self.timings["env"] + now - clock, now
+        start = 0
+        for updater in self.updaters:
+            count = len(updater.runs)
+            updater.observe(batch[start : start + count])
+            start += count
+        for run in self.runs:
+            run.frames += self.frames_per_batch
+        now = time.perf_counter()
+        self.timings["buffer"], clock = self.timings["buffer"] + now - clock, now
+        for updater in self.updaters:
+            if updater.updates_per_batch and updater.runs[0].frames >= updater.first_update:
+                for run, losses in zip(updater.runs, updater.update(), strict=True):
+                    run.record_losses(losses, updater.updates_per_batch)
+        now = time.perf_counter()
+        self.timings["update"], clock = self.timings["update"] + now - clock, now
+        if any(run.eval_due for run in self.runs):
+            self.evaluate()
+            self.timings["eval"] += time.perf_counter() - clock
+
+    def evaluate(self) -> None:
+        """Every run's evaluation (weights synced first), then tau from the runs' metrics."""
+        for updater in self.updaters:
+            updater.sync()
+        for run in self.runs:
+            run.evaluate()
+        for hook in self.relative_transfer:
+            hook.update()
+
+    # -- a whole training -----------------------------------------------------------------
+    def start(self) -> None:
+        """The frame-0 evaluation (skipped for runs that already have rows)."""
+        if any(run.last_row is None for run in self.runs):
+            self.evaluate()
+
+    def train(self) -> list[RunResult]:
+        """Train to `total_frames` (or a stop request); every run's result."""
+        clock = time.perf_counter()
+        interrupted = train_interruptibly(self._loop, self.request_stop)
+        return self.finish(time.perf_counter() - clock, interrupted)
+
+    def _loop(self) -> None:
+        self.start()
+        desc = f"{len(self.runs)} run(s)"
+        bar = tqdm(total=self.total_frames, disable=not self.progress_bar, desc=desc)
+        bar.update(self.frames)
+        try:
+            while self.frames < self.total_frames and not self.stop_requested:
+                before = self.frames
+                self.step()
+                bar.update(self.frames - before)
+                bar.set_postfix_str(self._returns())
+        finally:
+            bar.close()
+
+    def finish(self, wall: float, interrupted: bool = False) -> list[RunResult]:
+        """A final evaluation (unless the last batch had one), then each run's summary."""
+        if any(run.last_row is None or run.last_row["frames"] < run.frames for run in self.runs):
+            self.evaluate()
+        else:
+            for updater in self.updaters:
+                updater.sync()
+        results = []
+        for run in self.runs:
+            extra = {}
+            for hook in self.relative_transfer:
+                if hook.run is run:
+                    extra.update(hook.summary())
+            results.append(run.finish(wall, interrupted, extra))
+        self.env.close()
+        return results
+
+    def _returns(self) -> str:
+        """The runs' last eval returns for the progress bar (APT-RL: also the source's)."""
+        rows = [row for row in (run.last_row for run in self.runs) if row]
+        text = "eval " + " ".join(f"{r['eval_return']:.0f}" for r in rows)
+        sources = [r["source_eval_return"] for r in rows if "source_eval_return" in r]
+        if sources:
+            text += " | source " + " ".join(f"{v:.0f}" for v in sources)
+        return text

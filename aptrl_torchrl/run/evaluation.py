@@ -1,0 +1,107 @@
+"""Deterministic evaluation of a policy, and of APT-RL's source actor, into `metrics.csv` rows."""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable
+
+import torch
+from tensordict import TensorDictBase
+from torchrl.envs import EnvBase
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+from .metrics import MetricsTable
+from .settings import EvalSettings
+
+
+class SourceErosionWarning(UserWarning):
+    """APT-RL's source actor lost more than half of its eval return during training."""
+
+
+def on_device(policy: Callable, device: torch.device) -> Callable:
+    """`policy` acting on a CPU env from `device`: observations in, actions back to the CPU."""
+    if device.type == "cpu":
+        return policy
+
+    def act(tensordict: TensorDictBase) -> TensorDictBase:
+        return policy(tensordict.to(device)).to("cpu")
+
+    return act
+
+
+@torch.no_grad()
+def evaluate_policy(
+    env: EnvBase, policy: Callable, episodes: int, seed: int, max_steps: int = 1000
+) -> list[float]:
+    """Deterministic (mode) returns of `episodes` episodes, episode i seeded with `seed + i`."""
+    returns = []
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        for i in range(episodes):
+            env.set_seed(seed + i)
+            rollout = env.rollout(max_steps, policy, break_when_any_done=True)
+            returns.append(rollout["next", "reward"].sum().item())
+    return returns
+
+
+class Evaluator:
+    """Evaluates a policy (and a `source_policy`, APT-RL's mu_psi) and appends a row to `table`.
+
+    Each row holds frames, updates, wall time, the eval return's mean and std, with a source
+    its return `source_eval_return` on the same episodes, and the `extra` scalars given (e.g.
+    the mean beta since the last eval). A source whose return falls below half its first value
+    raises a `SourceErosionWarning` once.
+    """
+
+    def __init__(
+        self,
+        env: EnvBase,
+        policy: Callable,
+        table: MetricsTable,
+        settings: EvalSettings,
+        source_policy: Callable | None = None,
+    ) -> None:
+        self.env, self.policy, self.table = env, policy, table
+        self.source_policy = source_policy
+        self.settings = settings
+        self.start = time.perf_counter()
+        self.first_row: dict[str, float] | None = None
+        self.last_row: dict[str, float] | None = None
+        self._erosion_warned = False
+
+    def returns(self, policy: Callable) -> torch.Tensor:
+        s = self.settings
+        return torch.tensor(evaluate_policy(self.env, policy, s.episodes, s.seed, s.max_steps))
+
+    def evaluate(
+        self, frames: int, updates: int, extra: dict[str, float] | None = None
+    ) -> dict[str, float]:
+        returns = self.returns(self.policy)
+        row = {
+            "frames": frames,
+            "updates": updates,
+            "wall_time": time.perf_counter() - self.start,
+            "eval_return": returns.mean().item(),
+            "eval_return_std": returns.std().item() if len(returns) > 1 else 0.0,
+        }
+        if self.source_policy is not None:
+            row["source_eval_return"] = self.returns(self.source_policy).mean().item()
+            self._check_erosion(row)
+        row.update(extra or {})
+        self.table.append(row)
+        self.first_row = self.first_row or row
+        self.last_row = row
+        return row
+
+    def _check_erosion(self, row: dict[str, float]) -> None:
+        first = (self.first_row or row)["source_eval_return"]
+        now = row["source_eval_return"]
+        if not self._erosion_warned and first > 0 and now < first / 2:
+            self._erosion_warned = True
+            warnings.warn(
+                f"The source actor's eval return fell from {first:.0f} to {now:.0f} at "
+                f"{row['frames']} frames: the source update is eroding it (with "
+                "source_critic='shared' this is expected; see docs/design.md).",
+                SourceErosionWarning,
+                stacklevel=3,
+            )

@@ -1,0 +1,103 @@
+"""What a run records: `metrics.csv` (one row per evaluation), loss means, and its summary."""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from tensordict import TensorDictBase
+
+
+class MetricsTable:
+    """Append-only CSV table (`metrics.csv`, `tau.csv`); the header is fixed by the first row."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self._fields: list[str] | None = None
+        if self.path.exists():
+            with self.path.open() as f:
+                self._fields = next(csv.reader(f), None)
+
+    def append(self, row: dict[str, Any]) -> None:
+        new = self._fields is None
+        if new:
+            self._fields = list(row)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with self.path.open("a", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=self._fields, extrasaction="ignore")
+            if new:
+                writer.writeheader()
+            writer.writerow(row)
+
+    def rows(self) -> list[dict[str, float]]:
+        if not self.path.exists():
+            return []
+        with self.path.open() as f:
+            return [{k: float(v) for k, v in r.items() if v != ""} for r in csv.DictReader(f)]
+
+
+class LossMeans:
+    """Running means of scalar loss outputs between two reads of `pop()`."""
+
+    def __init__(self) -> None:
+        self._sums: dict[str, float] = {}
+        self._count = 0
+
+    def add(self, losses: TensorDictBase) -> None:
+        for key, value in losses.items():
+            if value.numel() == 1 or value.dim() <= 1:
+                self._sums[key] = self._sums.get(key, 0.0) + value.float().mean().item()
+        self._count += 1
+
+    def pop(self, keys: Iterable[str] | None = None) -> dict[str, float]:
+        """The means since the last call (NaN for `keys` that no update produced)."""
+        count = self._count or float("nan")
+        keys = list(self._sums) if keys is None else list(keys)
+        out = {k: self._sums.get(k, math.nan) / count for k in keys}
+        self._sums, self._count = {}, 0
+        return out
+
+
+def summarize(
+    rows: list[dict[str, float]],
+    wall: float,
+    algorithm: str,
+    task: str,
+    seed: int,
+    tracked: Iterable[str] = (),
+) -> dict[str, Any]:
+    """A run's summary from its eval rows: first, last and best return, the source's return
+    (APT-RL), the tracked scalars' means."""
+    first, last = rows[0], rows[-1]
+    summary: dict[str, Any] = {
+        "algorithm": algorithm,
+        "task": task,
+        "seed": seed,
+        "frames": int(last["frames"]),
+        "updates": int(last["updates"]),
+        "eval_return_start": first["eval_return"],
+        "eval_return_end": last["eval_return"],
+        "eval_return_best": max(r["eval_return"] for r in rows),
+        "wall_time_s": wall,
+    }
+    if "source_eval_return" in last:  # erosion of APT-RL's source shows here
+        summary["source_eval_return_start"] = first["source_eval_return"]
+        summary["source_eval_return_end"] = last["source_eval_return"]
+        summary["source_eval_return_min"] = min(r["source_eval_return"] for r in rows)
+    for key in tracked:
+        values = [r[key] for r in rows if key in r and math.isfinite(r[key])]
+        if values:
+            summary[f"mean_{key}"] = sum(values) / len(values)
+    return summary
+
+
+def format_summary(summary: dict[str, Any]) -> str:
+    width = max(len(k) for k in summary)
+    lines = []
+    for key, value in summary.items():
+        text = f"{value:.4g}" if isinstance(value, float) else str(value)
+        lines.append(f"  {key:<{width}}  {text}")
+    return "\n".join(lines)

@@ -1,0 +1,148 @@
+"""REPAINT as an updater of the `Driver`: one iteration of Algorithm `alg:repaint` per batch.
+
+For each run, every collected target batch S is one iteration k:
+1. GAE advantages for S with the current value network; S fills the run's buffer (sampled
+   without replacement);
+2. a batch S~ of the same size collected with the source policy, its advantages from the same
+   value network, the transitions with advantage >= zeta kept (`REPAINTLoss.filter_instances`);
+3. `epochs` passes of PPO minibatches of S, each with `loss_instance` on a minibatch of the
+   kept S~, gradient norm clipped;
+4. the kickstarting weight beta_k decays.
+
+S~ is collected in the target task too, so its frames count towards the run's frames: at equal
+frames REPAINT has used as many target-task interactions as the off-policy runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import torch
+from tensordict import TensorDictBase
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+from torchrl.objectives.value import GAE
+
+from ..tasks import make_env
+from .run import Run
+
+
+@dataclass(frozen=True)
+class PPOSettings:
+    """PPO's iteration: epochs over the batch, GAE's gamma and lambda, gradient-norm clip."""
+
+    epochs: int = 10
+    gamma: float = 0.99
+    lmbda: float = 0.95
+    max_grad_norm: float = 0.5
+
+
+def minibatch_buffer(size: int, batch_size: int) -> TensorDictReplayBuffer:
+    """A buffer of one iteration's transitions, sampled in minibatches without replacement."""
+    return TensorDictReplayBuffer(
+        storage=LazyTensorStorage(size), sampler=SamplerWithoutReplacement(), batch_size=batch_size
+    )
+
+
+def scalar_keys(tensordict: TensorDictBase) -> list[str]:
+    return [key for key, value in tensordict.items() if value.numel() == 1]
+
+
+class REPAINTUpdater:
+    """REPAINT for `runs` (each a `REPAINTLoss` run whose `buffer` is a `minibatch_buffer`),
+    each with the source actor of `sources` collecting in its own copy of the target task."""
+
+    def __init__(self, runs: Sequence[Run], sources: Sequence, ppo: PPOSettings) -> None:
+        self.runs, self.ppo = list(runs), ppo
+        settings = runs[0].settings
+        frames = settings.collect.frames_per_batch
+        minibatch = settings.optim.batch_size
+        self.minibatches = frames // minibatch
+        self.updates_per_batch = ppo.epochs * self.minibatches
+        self.first_update = 0
+        self.advantages = [
+            GAE(gamma=ppo.gamma, lmbda=ppo.lmbda, value_network=run.loss.critic_network)
+            for run in self.runs
+        ]
+        self.source_batches = [
+            iter(
+                Collector(
+                    make_env(run.settings.task, seed=run.seed + 1),
+                    source,
+                    frames_per_batch=frames,
+                    total_frames=-1,
+                )
+            )
+            for run, source in zip(self.runs, sources, strict=True)
+        ]
+        self.instances = [minibatch_buffer(frames, minibatch) for _ in self.runs]
+        self.optimizers = [
+            torch.optim.Adam(
+                [p for p in run.loss.parameters() if p.requires_grad], settings.optim.lr
+            )
+            for run in self.runs
+        ]
+        self._batch: TensorDictBase | None = None
+
+    def act(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """Each run's actor (with its behaviour log-prob, which PPO's ratio needs)."""
+        out = []
+        with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
+            for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
+                with run.rng.active():
+                    out.append(run.actor(td))
+        return torch.stack(out)
+
+    def observe(self, batch: TensorDictBase) -> None:
+        self._batch = batch
+
+    def update(self) -> list[TensorDictBase]:
+        return [
+            self._iteration(k, run, batch)
+            for k, (run, batch) in enumerate(zip(self.runs, self._batch.unbind(0), strict=True))
+        ]
+
+    def _iteration(self, k: int, run: Run, batch: TensorDictBase) -> TensorDictBase:
+        loss, advantage = run.loss, self.advantages[k]
+        with torch.no_grad(), run.rng.active():
+            advantage(batch)
+            source = next(self.source_batches[k])
+            advantage(source)
+        run.frames += source.numel()
+        run.buffer.empty()
+        run.buffer.extend(batch.reshape(-1))
+        source = source.reshape(-1)
+        kept = loss.filter_instances(source)
+        instances = self.instances[k]
+        instances.empty()
+        if kept.batch_size.numel():
+            instances.extend(kept)
+        kept_fraction = kept.batch_size.numel() / source.batch_size.numel()
+        total = None
+        with run.rng.active():
+            for _ in range(self.updates_per_batch):
+                losses = loss(run.buffer.sample())
+                if len(instances):
+                    losses.set(
+                        "loss_instance", loss.instance_loss(instances.sample())["loss_instance"]
+                    )
+                objective = sum(v for key, v in losses.items() if key.startswith("loss_"))
+                self.optimizers[k].zero_grad(set_to_none=True)
+                objective.backward()
+                torch.nn.utils.clip_grad_norm_(
+                    [p for g in self.optimizers[k].param_groups for p in g["params"]],
+                    self.ppo.max_grad_norm,
+                )
+                self.optimizers[k].step()
+                losses = losses.detach().select(*scalar_keys(losses))
+                total = losses if total is None else total + losses
+        total = total / self.updates_per_batch
+        total.set("kept_fraction", torch.tensor(kept_fraction))
+        loss.next_iteration()
+        return total
+
+    def sync(self) -> None:
+        pass

@@ -1,0 +1,198 @@
+"""`Run`: one training run and everything it owns.
+
+A run owns its env and eval env, its loss and acting actor, its replay buffer, its random
+streams, its evaluation (`metrics.csv`), its logger (CSV, W&B), its checkpoint and its summary.
+It never trains itself: an updater (`updaters.py`) changes its weights and the `Driver` steps
+it, alone or next to other runs.
+
+Run folder: `config.yaml` (written by the scripts), `metrics.csv`, `logs/` (loss scalars),
+`checkpoint.pt` (after every evaluation), `summary.json`; `tau.csv` with a tau measure.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import torch
+from tensordict import TensorDictBase
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.envs import EnvBase
+from torchrl.objectives import LossModule
+from torchrl.record.loggers import Logger
+
+from ..checkpoint import save_checkpoint
+from ..models import actor_network_widths
+from ..tasks import make_env
+from .evaluation import Evaluator, on_device
+from .metrics import LossMeans, MetricsTable, summarize
+from .settings import RunSettings, resolve_device
+
+
+class RunRNG:
+    """A run's own stream of torch's global RNG (what torchrl modules sample with)."""
+
+    def __init__(self, seed: int) -> None:
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            self.state = torch.get_rng_state()
+
+    @contextmanager
+    def active(self) -> Iterator[None]:
+        outer = torch.get_rng_state()
+        torch.set_rng_state(self.state)
+        try:
+            yield
+        finally:
+            self.state = torch.get_rng_state()
+            torch.set_rng_state(outer)
+
+
+@dataclass
+class RunResult:
+    folder: Path
+    rows: list[dict[str, float]]
+    summary: dict[str, Any] = field(default_factory=dict)
+    interrupted: bool = False
+
+
+class Run:
+    """One run of `loss` on `settings.task` with `settings.seed`, writing to `folder`.
+
+    Args:
+        settings: task, seed, device, frames, optimiser, evaluation and logging settings.
+        folder: the run folder.
+        loss: the torchrl loss its updater trains (`SACLoss`, `APTLoss`, `REPAINTLoss`).
+        actor: the policy that acts, is evaluated and is saved.
+        env: the training env (default: `make_env(task, seed)`).
+        source_actor: APT-RL's mu_psi, evaluated next to the actor (`source_eval_return`).
+        critic_params: the critic weights saved in the checkpoint (default: the loss's
+            `qvalue_network_params`).
+        logger: a torchrl logger for loss and eval scalars, or None.
+        metadata: extra checkpoint metadata (e.g. ``{"critic": "state_value"}``).
+        buffer: the run's buffer (default: a uniform replay buffer of `optim.buffer_size`).
+
+    The training seed seeds the env, the replay buffer's sampling, the warm-up actions and the
+    exploration noise (`generator`, `rng`); the eval env uses `settings.eval.seed`.
+    """
+
+    def __init__(
+        self,
+        settings: RunSettings,
+        folder: str | Path,
+        loss: LossModule,
+        actor: torch.nn.Module,
+        *,
+        env: EnvBase | None = None,
+        source_actor: torch.nn.Module | None = None,
+        critic_params: TensorDictBase | None = None,
+        logger: Logger | None = None,
+        metadata: dict[str, Any] | None = None,
+        buffer: TensorDictReplayBuffer | None = None,
+    ) -> None:
+        self.settings = settings
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.device = resolve_device(settings.device)
+        self.algorithm = settings.algorithm
+        self.seed = settings.seed
+        self.env = env if env is not None else make_env(settings.task, seed=settings.seed)
+        self.eval_env = make_env(settings.task, seed=settings.eval.seed)
+        self.loss = loss.to(self.device)
+        self.actor = actor
+        self.source_actor = source_actor
+        self.critic_params = critic_params
+        if critic_params is None:
+            self.critic_params = getattr(loss, "qvalue_network_params", None)
+        self.logger = logger
+        self.metadata = metadata or {}
+        self.buffer = buffer or TensorDictReplayBuffer(
+            storage=LazyTensorStorage(settings.optim.buffer_size, device=self.device),
+            batch_size=settings.optim.batch_size,
+            generator=torch.Generator().manual_seed(settings.seed),
+        )
+        self.generator = torch.Generator().manual_seed(settings.seed)
+        self.rng = RunRNG(settings.seed)
+        self.frames = 0
+        self.updates = 0
+        self.losses = LossMeans()  # between two evaluations: the tracked scalars
+        self._logged = LossMeans()  # between two loss logs
+        self._next_log = settings.log.interval
+        self.next_eval = 0
+        self.evaluator = Evaluator(
+            self.eval_env,
+            on_device(actor, self.device),
+            MetricsTable(self.folder / "metrics.csv"),
+            settings.eval,
+            None if source_actor is None else on_device(source_actor, self.device),
+        )
+
+    # -- what the updater and the driver report -------------------------------------------
+    def record_losses(self, losses: TensorDictBase, updates: int) -> None:
+        """The mean loss outputs of `updates` updates; logged every `log.interval` frames."""
+        self.updates += updates
+        self.losses.add(losses)
+        self._logged.add(losses)
+        if self.logger is not None and self.frames >= self._next_log:
+            for key, value in self._logged.pop().items():
+                self.logger.log_scalar(key, value, step=self.frames)
+            self._next_log = (self.frames // self.settings.log.interval + 1) * (
+                self.settings.log.interval
+            )
+
+    @property
+    def eval_due(self) -> bool:
+        return self.frames >= self.next_eval
+
+    def evaluate(self) -> dict[str, float]:
+        """Evaluate now (the torchrl modules must hold the latest weights), log, checkpoint."""
+        row = self.evaluator.evaluate(
+            self.frames, self.updates, self.losses.pop(self.settings.tracked)
+        )
+        interval = self.settings.eval.interval
+        self.next_eval = (self.frames // interval + 1) * interval
+        if self.logger is not None:
+            for key, value in row.items():
+                if key != "frames":
+                    self.logger.log_scalar(f"eval/{key}", value, step=row["frames"])
+        self.save_checkpoint(row)
+        return row
+
+    @property
+    def last_row(self) -> dict[str, float] | None:
+        return self.evaluator.last_row
+
+    def rows(self) -> list[dict[str, float]]:
+        return self.evaluator.table.rows()
+
+    def save_checkpoint(self, row: dict[str, float]) -> None:
+        hidden = actor_network_widths(self.actor)[1:-1]  # the actor's own (a source's may differ)
+        save_checkpoint(
+            self.folder / "checkpoint.pt",
+            actor=self.actor,
+            qvalue_params=self.critic_params,
+            env=self.env,
+            task=self.settings.task,
+            hidden=hidden,
+            metadata={"algorithm": self.algorithm, "seed": self.seed, **self.metadata, **row},
+        )
+
+    def finish(
+        self, wall: float, interrupted: bool = False, extra: dict[str, Any] | None = None
+    ) -> RunResult:
+        """The summary (also `summary.json`) and the result; closes the logger."""
+        rows = self.rows()
+        s = self.settings
+        summary = summarize(rows, wall, self.algorithm, s.task, s.seed, s.tracked)
+        summary.update(extra or {})
+        (self.folder / "summary.json").write_text(json.dumps(summary, indent=2))
+        if self.logger is not None:
+            self.logger.close()
+        return RunResult(self.folder, rows, summary, interrupted)
+
+    def __repr__(self) -> str:
+        return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

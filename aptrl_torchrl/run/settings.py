@@ -1,0 +1,153 @@
+"""Typed settings of a training run. The scripts turn their Hydra config into these; the library
+never reads a config key.
+
+Defaults are the paper's hyperparameters (appendix `table:algo_params`): 4x200 networks,
+lr 3e-4, replay 1e5, batch 64, 50 updates per 50 collected frames, 1000-step episodes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import torch
+
+PAPER_HIDDEN = (200, 200, 200, 200)
+
+
+def _positive(name: str, value: float, allow_zero: bool = False) -> None:
+    if not (value >= 0 if allow_zero else value > 0):
+        bound = ">= 0" if allow_zero else "> 0"
+        raise ValueError(f"{name} must be {bound}, got {value!r}.")
+
+
+@dataclass(frozen=True)
+class SACSettings:
+    """The SAC-family objective: networks, discount, critic loss and temperature."""
+
+    hidden: tuple[int, ...] = PAPER_HIDDEN
+    gamma: float = 0.99
+    loss_function: str = "l2"
+    alpha_init: float = 0.2
+    fixed_alpha: bool = False
+
+    def __post_init__(self) -> None:
+        if not 0 < self.gamma <= 1:
+            raise ValueError(f"gamma must be in (0, 1], got {self.gamma}.")
+        _positive("alpha_init", self.alpha_init)
+        object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))
+
+
+@dataclass(frozen=True)
+class OptimSettings:
+    """Adam learning rates, updates per frame, minibatch and the target critics' Polyak rate.
+
+    `source_lr` is APT-RL's alpha_S (Algorithm `alg:apt_rl`) for the source actor and its
+    own critic; None: `lr`.
+    """
+
+    lr: float = 3e-4
+    alpha_lr: float = 3e-4
+    source_lr: float | None = None
+    utd: float = 1.0
+    batch_size: int = 64
+    buffer_size: int = 100_000
+    target_update_rate: float = 0.005
+
+    def __post_init__(self) -> None:
+        _positive("lr", self.lr)
+        _positive("alpha_lr", self.alpha_lr)
+        if self.source_lr is not None:
+            _positive("source_lr", self.source_lr)
+        _positive("utd", self.utd, allow_zero=True)
+        _positive("batch_size", self.batch_size)
+        _positive("buffer_size", self.buffer_size)
+        if not 0 < self.target_update_rate <= 1:
+            raise ValueError(
+                f"target_update_rate must be in (0, 1], got {self.target_update_rate}."
+            )
+
+
+@dataclass(frozen=True)
+class CollectSettings:
+    """Frames: the budget, one batch between two update rounds, the random warm-up, and the
+    frame of the first update (`learning_starts`; None: the end of the warm-up)."""
+
+    total_frames: int = 100_000
+    frames_per_batch: int = 50
+    init_random_frames: int = 5000
+    learning_starts: int | None = None
+
+    def __post_init__(self) -> None:
+        _positive("total_frames", self.total_frames)
+        _positive("frames_per_batch", self.frames_per_batch)
+        _positive("init_random_frames", self.init_random_frames, allow_zero=True)
+
+    @property
+    def first_update(self) -> int:
+        """Frames collected before the first update: at least the random warm-up."""
+        start = self.learning_starts
+        return self.init_random_frames if start is None else max(start, self.init_random_frames)
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    """Deterministic evaluation every `interval` frames; episode i of each uses `seed + i`."""
+
+    interval: int = 5000
+    episodes: int = 5
+    seed: int = 1000
+    max_steps: int = 1000
+
+    def __post_init__(self) -> None:
+        _positive("eval interval", self.interval)
+        _positive("eval episodes", self.episodes)
+        _positive("eval max_steps", self.max_steps)
+
+
+@dataclass(frozen=True)
+class LogSettings:
+    """Loss scalars every `interval` frames to CSV, and to W&B in `wandb_mode`."""
+
+    interval: int = 1000
+    wandb_mode: str = "offline"
+    wandb_project: str = "aptrl-torchrl"
+
+    def __post_init__(self) -> None:
+        if self.wandb_mode not in ("offline", "online", "disabled"):
+            raise ValueError(
+                f"wandb mode must be offline, online or disabled, got {self.wandb_mode!r}."
+            )
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Everything one run needs besides its loss: task, seed, device and the groups above.
+
+    `tracked` names loss outputs averaged into each eval row (e.g. APT-RL's ``beta``).
+    """
+
+    task: str
+    seed: int = 0
+    algorithm: str = "sac"
+    device: str = "cpu"
+    collect: CollectSettings = field(default_factory=CollectSettings)
+    optim: OptimSettings = field(default_factory=OptimSettings)
+    eval: EvalSettings = field(default_factory=EvalSettings)
+    log: LogSettings = field(default_factory=LogSettings)
+    tracked: tuple[str, ...] = ()
+
+    @property
+    def updates_per_batch(self) -> int:
+        return int(self.collect.frames_per_batch * self.optim.utd)
+
+
+def resolve_device(device: str | torch.device) -> torch.device:
+    """``cpu``, ``cuda`` (``cuda:1``, ...) or ``auto`` (cuda when available) as a device."""
+    if str(device) == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    device = torch.device(device)
+    if device.type not in ("cpu", "cuda"):
+        raise ValueError(f"device must be cpu, cuda or auto, got {str(device)!r}.")
+    if device.type == "cuda" and not torch.cuda.is_available():
+        raise ValueError("device=cuda, but torch sees no CUDA device; use device=cpu or auto.")
+    return device

@@ -1,0 +1,227 @@
+"""Updaters: how a group of runs acts and learns. The `Driver` calls, for every collected batch,
+`act` (each frame), `observe` (the batch), `update` (the batch's gradient updates) and, before
+evaluations and at the end, `sync` (the torchrl modules get the latest weights).
+
+* `EagerUpdater`: each run's own torchrl loss, Adam and `SoftUpdate`, one run after the other;
+  the reference implementation (`fast=false`).
+* `FusedUpdater`: the runs' losses as one `FusedUpdate` ensemble, and one batched actor call
+  per frame for all runs (`fast=true`, the default).
+
+Both draw warm-up actions, exploration noise and minibatches from each run's own streams, so a
+run trained next to others is the run trained alone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Protocol
+
+import torch
+from tensordict import TensorDictBase
+from torch import Tensor
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+from torchrl.objectives import SoftUpdate
+
+from ..objectives import APTLoss
+from ..objectives import functional as F
+from .fused_update import FusedUpdate
+from .losses import make_optimizer
+from .run import Run
+
+BATCH_KEYS = (
+    "observation",
+    "action",
+    ("next", "observation"),
+    ("next", "reward"),
+    ("next", "terminated"),
+)
+
+
+class Updater(Protocol):
+    runs: list[Run]
+    updates_per_batch: int  # updates of one round
+    first_update: int  # frames before the first round
+
+    def act(self, tensordict: TensorDictBase) -> TensorDictBase:
+        """Write the runs' actions ([K, ...]) for one frame of their envs."""
+
+    def observe(self, batch: TensorDictBase) -> None:
+        """Take the runs' collected batch [K, T] (e.g. into their replay buffers)."""
+
+    def update(self) -> list[TensorDictBase]:
+        """One round of updates; each run's mean loss outputs."""
+
+    def sync(self) -> None:
+        """Write the latest weights into the runs' torchrl modules."""
+
+
+def random_actions(runs: Sequence[Run], spec) -> Tensor:
+    """Uniform actions in the action box [K, A], each run from its own generator."""
+    low, high = spec.space.low, spec.space.high
+    draws = [torch.rand(spec.shape, generator=run.generator) for run in runs]
+    return low + (high - low) * torch.stack(draws)
+
+
+def random_normal(runs: Sequence[Run], shape: torch.Size) -> Tensor:
+    """Standard-normal exploration noise [K, *shape], each run from its own generator."""
+    return torch.stack([torch.randn(shape, generator=run.generator) for run in runs])
+
+
+class _OffPolicy:
+    """What both off-policy updaters share: replay buffers, the warm-up, the update count."""
+
+    def __init__(self, runs: Sequence[Run]) -> None:
+        self.runs = list(runs)
+        first = runs[0].settings
+        for run in runs:
+            if run.settings.collect != first.collect or run.settings.optim != first.optim:
+                raise ValueError(
+                    "All runs of one updater need the same collect and optim settings."
+                )
+        self.updates_per_batch = first.updates_per_batch
+        self.first_update = first.collect.first_update
+        self.warmup = first.collect.init_random_frames
+        self.spec = runs[0].env.action_spec
+
+    def warming_up(self) -> bool:
+        return self.runs[0].frames < self.warmup
+
+    def observe(self, batch: TensorDictBase) -> None:
+        for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
+            run.buffer.extend(run_batch.to(run.device))
+
+
+class EagerUpdater(_OffPolicy):
+    """Each run's torchrl loss (`SACLoss`, `APTLoss`) with its own Adam and `SoftUpdate`."""
+
+    def __init__(self, runs: Sequence[Run]) -> None:
+        super().__init__(runs)
+        self.optimizers, self.target_updates = [], []
+        for run in self.runs:
+            optim = run.settings.optim
+            group_lrs = {"log_alpha": optim.alpha_lr}
+            if isinstance(run.loss, APTLoss):
+                source_lr = optim.source_lr or optim.lr
+                group_lrs["source_actor_network_params"] = source_lr
+                group_lrs["source_qvalue_network_params"] = source_lr
+            self.optimizers.append(make_optimizer(run.loss, optim.lr, group_lrs))
+            self.target_updates.append(SoftUpdate(run.loss, tau=optim.target_update_rate))
+
+    def act(self, tensordict: TensorDictBase) -> TensorDictBase:
+        if self.warming_up():
+            tensordict["action"] = random_actions(self.runs, self.spec)
+            return tensordict
+        actions = []
+        with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
+            for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
+                with run.rng.active():
+                    actions.append(run.actor(td.to(run.device))["action"].cpu())
+        tensordict["action"] = torch.stack(actions)
+        return tensordict
+
+    def update(self) -> list[TensorDictBase]:
+        out = []
+        for run, optimizer, target in zip(
+            self.runs, self.optimizers, self.target_updates, strict=True
+        ):
+            total = None
+            with run.rng.active():
+                for _ in range(self.updates_per_batch):
+                    losses = run.loss(run.buffer.sample())
+                    loss = sum(v for k, v in losses.items() if k.startswith("loss_"))
+                    optimizer.zero_grad(set_to_none=True)
+                    loss.backward()
+                    optimizer.step()
+                    target.step()
+                    losses = losses.detach()
+                    total = losses if total is None else total + losses
+            out.append(total / max(self.updates_per_batch, 1))
+        return out
+
+    def sync(self) -> None:
+        pass
+
+
+class MinibatchSampler:
+    """Uniform minibatches straight from a run's replay-buffer storage, with its own generator.
+
+    What `TensorDictReplayBuffer.sample` draws (uniform indices over the filled storage), but
+    only the keys `FusedUpdate` reads, gathered from the storage's tensors: about 5x cheaper at
+    batch 64. Reads `storage._storage`, the preallocated TensorDict of torchrl 0.14's
+    `LazyTensorStorage` (the version pinned in `pyproject.toml`).
+    """
+
+    def __init__(self, run: Run) -> None:
+        self.buffer, self.batch_size = run.buffer, run.settings.optim.batch_size
+        self.generator = torch.Generator().manual_seed(run.seed)
+        self._leaves: list[Tensor] | None = None
+
+    def sample(self) -> list[Tensor]:
+        if self._leaves is None:  # the storage exists after the first extend
+            data = self.buffer.storage._storage
+            self._leaves = [data.get(key) for key in BATCH_KEYS]
+        index = torch.randint(len(self.buffer), (self.batch_size,), generator=self.generator)
+        index = index.to(self._leaves[0].device)
+        return [leaf[index] for leaf in self._leaves]
+
+
+def stack_minibatches(samples: Sequence[Sequence[Tensor]]) -> dict:
+    """The runs' minibatches stacked [K, B], keyed as `FusedUpdate` reads them."""
+    return {
+        key: torch.stack(tensors)
+        for key, tensors in zip(BATCH_KEYS, zip(*samples, strict=True), strict=True)
+    }
+
+
+class FusedUpdater(_OffPolicy):
+    """The runs' losses as one `FusedUpdate`; the runs act with its actor ensemble in one call.
+
+    The torchrl modules are written only at `sync` (before evaluations, checkpoints and the
+    end): between two evaluations the ensemble holds the weights.
+    """
+
+    def __init__(self, runs: Sequence[Run]) -> None:
+        super().__init__(runs)
+        optim = runs[0].settings.optim
+        self.fused = FusedUpdate(
+            [run.loss for run in self.runs],
+            lr=optim.lr,
+            alpha_lr=optim.alpha_lr,
+            source_lr=optim.source_lr,
+            target_update_rate=optim.target_update_rate,
+            seeds=[run.seed for run in self.runs],
+        ).to(runs[0].device)
+        self.samplers = [MinibatchSampler(run) for run in self.runs]
+        self.device = runs[0].device
+
+    @torch.no_grad()
+    def act(self, tensordict: TensorDictBase) -> TensorDictBase:
+        if self.warming_up():
+            tensordict["action"] = random_actions(self.runs, self.spec)
+            return tensordict
+        fused = self.fused
+        obs = tensordict["observation"].to(self.device).unsqueeze(1)  # [K, 1, obs]
+        loc, scale = fused.head(fused.actor(obs))
+        noise = random_normal(self.runs, loc.shape[-1:]).to(loc.device)
+        action = F.tanh_normal_action(
+            loc.squeeze(1), scale.squeeze(1), noise, fused.centre, fused.half_range
+        )
+        tensordict["action"] = action.cpu()
+        return tensordict
+
+    def update(self) -> list[TensorDictBase]:
+        total = None
+        for _ in range(self.updates_per_batch):
+            minibatch = stack_minibatches([sampler.sample() for sampler in self.samplers])
+            out = self.fused.step(minibatch)
+            total = out if total is None else total + out
+        mean = total / max(self.updates_per_batch, 1)
+        return list(mean.unbind(0))
+
+    def sync(self) -> None:
+        self.fused.write_back()
+
+
+def make_updater(runs: Sequence[Run], fast: bool = True) -> EagerUpdater | FusedUpdater:
+    """The fused updater (`fast`) or the eager reference for a group of SAC / APT-RL runs."""
+    return FusedUpdater(runs) if fast else EagerUpdater(runs)

@@ -1,0 +1,135 @@
+"""The `Driver`: K runs in one loop, batched collection, independent runs, interrupts."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+from pathlib import Path
+
+import pytest
+import torch
+from test_scripts import read_metrics, run_script
+
+from aptrl_torchrl import load_source, make_env
+from aptrl_torchrl.run import (
+    CollectSettings,
+    Driver,
+    EvalSettings,
+    LogSettings,
+    OptimSettings,
+    Run,
+    RunSettings,
+    SACSettings,
+    build_sac_loss,
+    make_updater,
+)
+
+TASK = "halfcheetah/damping/T1"
+SAC = SACSettings(hidden=(32, 32))
+
+
+def settings(seed: int, total_frames: int = 250, **collect) -> RunSettings:
+    return RunSettings(
+        task=TASK,
+        seed=seed,
+        collect=CollectSettings(total_frames, 50, init_random_frames=100, **collect),
+        optim=OptimSettings(batch_size=16, buffer_size=10_000),
+        eval=EvalSettings(interval=100, episodes=1, max_steps=50),
+        log=LogSettings(wandb_mode="disabled"),
+    )
+
+
+def sac_run(folder: Path, seed: int, **collect) -> Run:
+    env = make_env(TASK, seed=seed)
+    torch.manual_seed(seed)
+    loss, actor = build_sac_loss(env, SAC)
+    return Run(settings(seed, **collect), folder, loss, actor, env=env)
+
+
+def actor_weights(result) -> dict[str, torch.Tensor]:
+    return torch.load(result.folder / "checkpoint.pt", weights_only=False)["actor"]
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_a_run_next_to_another_equals_the_run_alone(tmp_path, fast):
+    """Seed 1 trained next to seed 0 ends where it ends trained alone (up to float rounding)."""
+    pair = [sac_run(tmp_path / "pair" / f"seed{s}", s) for s in (0, 1)]
+    pair_results = Driver([make_updater(pair, fast)], progress_bar=False).train()
+    alone = Driver([make_updater([sac_run(tmp_path / "alone", 1)], fast)], progress_bar=False)
+    (single,) = alone.train()
+    paired = pair_results[1]
+    assert paired.summary["seed"] == 1 and pair_results[0].summary["seed"] == 0
+    assert paired.summary["updates"] == single.summary["updates"] == 200
+    assert [r["frames"] for r in paired.rows] == [r["frames"] for r in single.rows]
+    assert [r["frames"] for r in paired.rows] == [0, 100, 200, 250]
+    assert paired.rows[0]["eval_return"] == single.rows[0]["eval_return"]
+    # The same run up to float rounding (ensembles of other sizes round some ops differently,
+    # and training amplifies it): far closer to the run alone than the other seed is.
+    same, other = actor_weights(paired), actor_weights(pair_results[0])
+    for key, value in actor_weights(single).items():
+        assert (same[key] - value).abs().max() <= 0.05 * (other[key] - value).abs().max(), key
+
+
+def test_each_run_collects_its_own_trajectory(tmp_path):
+    """The batched envs keep the runs apart: each buffer holds one env's consecutive steps."""
+    runs = [sac_run(tmp_path / f"seed{s}", s) for s in (0, 1)]
+    driver = Driver([make_updater(runs)], progress_bar=False)
+    batch = driver.collect(20)
+    assert batch.shape == (2, 20)
+    torch.testing.assert_close(batch["next", "observation"][:, :-1], batch["observation"][:, 1:])
+    assert not torch.allclose(batch["observation"][0], batch["observation"][1])
+    driver.step()
+    assert [len(run.buffer) for run in runs] == [50, 50]
+    assert [run.frames for run in runs] == [50, 50]
+
+
+def test_runs_of_one_driver_share_their_frame_schedule(tmp_path):
+    a, b = sac_run(tmp_path / "a", 0), sac_run(tmp_path / "b", 1, total_frames=300)
+    with pytest.raises(ValueError, match="same collect"):
+        make_updater([a, b])
+    with pytest.raises(ValueError, match="lockstep"):
+        Driver([make_updater([a]), make_updater([b])])
+    with pytest.raises(ValueError, match="own folder"):
+        Driver([make_updater([sac_run(tmp_path, 0), sac_run(tmp_path, 1)])])
+
+
+class StopAt:
+    """A driver hook that sends SIGTERM once the runs reach `frames`."""
+
+    run = None
+
+    def __init__(self, runs: list[Run], frames: int) -> None:
+        self.runs, self.frames, self.fired = runs, frames, False
+
+    def update(self) -> None:
+        if not self.fired and self.runs[0].frames >= self.frames:
+            self.fired = True
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    def summary(self) -> dict:
+        return {}
+
+
+def test_sigterm_keeps_every_run(tmp_path):
+    """SIGTERM in the middle: the driver stops after the batch, and each run still gets its
+    final eval, checkpoint and summary."""
+    runs = [sac_run(tmp_path / f"seed{s}", s, total_frames=1000) for s in (0, 1)]
+    results = Driver([make_updater(runs)], [StopAt(runs, 300)], progress_bar=False).train()
+    for result in results:
+        assert result.interrupted
+        summary = json.loads((result.folder / "summary.json").read_text())
+        assert summary["frames"] == 300
+        assert (result.folder / "checkpoint.pt").exists()
+
+
+def test_apt_script_with_seeds_writes_loadable_runs(tmp_path):
+    done = run_script("apt.py", tmp_path, "seeds=[3,4]", "tau.mode=off")
+    for seed in (3, 4):
+        run_dir = Path(tmp_path) / f"seed{seed}"
+        assert f"Run folder: {run_dir}" in done.stdout
+        rows = read_metrics(run_dir)
+        assert [int(float(r["frames"])) for r in rows] == [0, 150, 300]
+        assert float(rows[-1]["beta"]) > 0
+        actor, info = load_source(run_dir / "checkpoint.pt", make_env("halfcheetah/damping/T1"))
+        assert info["metadata"]["seed"] == seed
