@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import signal
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -133,3 +134,20 @@ def test_apt_script_with_seeds_writes_loadable_runs(tmp_path):
         assert float(rows[-1]["beta"]) > 0
         actor, info = load_source(run_dir / "checkpoint.pt", make_env("halfcheetah/damping/T1"))
         assert info["metadata"]["seed"] == seed
+
+
+def test_device_setting_is_checked_and_auto_falls_back_to_the_cpu(tmp_path):
+    from aptrl_torchrl.run import resolve_device
+
+    assert resolve_device("auto") == torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    with pytest.raises(ValueError, match="cpu, cuda or auto"):
+        resolve_device("tpu")
+    if not torch.cuda.is_available():
+        with pytest.raises(ValueError, match="no CUDA device"):
+            resolve_device("cuda")
+    env = make_env(TASK, seed=0)
+    loss, actor = build_sac_loss(env, SAC)
+    run = Run(replace(settings(0, total_frames=150), device="auto"), tmp_path, loss, actor, env=env)
+    (result,) = Driver([make_updater([run])], progress_bar=False).train()
+    assert run.device == resolve_device("auto")
+    assert result.summary["frames"] == 150

@@ -11,35 +11,12 @@ from pathlib import Path
 
 import hydra
 import torch
-from hydra_settings import (
-    apt_options,
-    build_runs,
-    output_folder,
-    print_results,
-    run_folders,
-    sac_settings,
-    seeds_of,
-    source_path,
-    tau_options,
-)
+from hydra_settings import apt_options, build_runs, sac_settings, source_path, tau_options, train
 from omegaconf import DictConfig
 
-from aptrl_torchrl.run import (
-    Driver,
-    RelativeTransferHook,
-    build_apt_loss,
-    build_sac_loss,
-    make_updater,
-)
+from aptrl_torchrl.run import RelativeTransferHook, build_apt_loss, build_sac_loss, make_updater
 
 DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
-
-
-def scratch_seeds(cfg: DictConfig, seeds: list[int]) -> list[int]:
-    """The siblings' training seeds: `tau.scratch_seed` (+ k for the k-th run), or seed + 1000."""
-    if cfg.tau.scratch_seed is None:
-        return [seed + 1000 for seed in seeds]
-    return [int(cfg.tau.scratch_seed) + k for k in range(len(seeds))]
 
 
 @hydra.main(config_path="config", config_name="apt", version_base=None)
@@ -49,36 +26,23 @@ def main(cfg: DictConfig) -> None:
     torch.set_num_threads(cfg.threads)
     source, sac, options = source_path(cfg), sac_settings(cfg), apt_options(cfg)
     label = "apt" if options["beta"] == "advantage" else f"apt-beta{options['beta']:g}"
-    seeds, folders = seeds_of(cfg), run_folders(cfg, output_folder())
-    runs = build_runs(
-        cfg,
-        label,
-        lambda env: build_apt_loss(env, source, sac, **options),
-        folders,
-        seeds,
-        tracked=DIAGNOSTICS,
-        source_eval=True,
-    )
+
+    def build_apt(env):
+        return build_apt_loss(env, source, sac, **options)
+
+    runs = build_runs(cfg, label, build_apt, tracked=DIAGNOSTICS, source_eval=True)
     updaters, hooks = [make_updater(runs, cfg.fast)], []
     if cfg.baseline is not None:
         baseline = Path(hydra.utils.to_absolute_path(cfg.baseline))
         hooks = [RelativeTransferHook.reference(run, baseline, tau_options(cfg)) for run in runs]
     elif cfg.tau.mode == "live":
-        scratch = build_runs(
-            cfg,
-            "sac",
-            lambda env: build_sac_loss(env, sac),
-            [folder / "scratch" for folder in folders],
-            scratch_seeds(cfg, seeds),
-            wandb=False,
-        )
+        scratch = build_runs(cfg, "sac", lambda env: build_sac_loss(env, sac), siblings_of=runs)
         updaters.append(make_updater(scratch, cfg.fast))
         hooks = [
             RelativeTransferHook.sibling(run, sibling, tau_options(cfg))
             for run, sibling in zip(runs, scratch, strict=True)
         ]
-    results = Driver(updaters, hooks, progress_bar=cfg.progress_bar).train()
-    print_results(results[: len(runs)])
+    train(cfg, updaters, hooks, shown=len(runs))
 
 
 if __name__ == "__main__":

@@ -4,29 +4,18 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import (
-    build_runs,
-    output_folder,
-    print_results,
-    run_folders,
-    sac_settings,
-    seeds_of,
-    source_path,
-)
+from hydra_settings import build_runs, sac_settings, source_path, train
 from omegaconf import DictConfig
 
-from aptrl_torchrl.run import Driver, build_source_sac_loss, make_updater
+from aptrl_torchrl.run import build_source_sac_loss, make_updater
 
 
 def train_from_source(cfg: DictConfig, algorithm: str) -> None:
     """SAC on `cfg.task` from the source checkpoint; shared with `trainers/zeroshot.py`."""
     torch.set_num_threads(cfg.threads)
     source, sac = source_path(cfg), sac_settings(cfg)
-    folders = run_folders(cfg, output_folder())
-    runs = build_runs(
-        cfg, algorithm, lambda env: build_source_sac_loss(env, source, sac), folders, seeds_of(cfg)
-    )
-    print_results(Driver([make_updater(runs, cfg.fast)], progress_bar=cfg.progress_bar).train())
+    runs = build_runs(cfg, algorithm, lambda env: build_source_sac_loss(env, source, sac))
+    train(cfg, [make_updater(runs, cfg.fast)])
 
 
 @hydra.main(config_path="config", config_name="finetune", version_base=None)

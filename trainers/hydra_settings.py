@@ -17,6 +17,7 @@ from aptrl_torchrl.analysis.relative_transfer import TauOptions
 from aptrl_torchrl.checkpoint import resolve_source
 from aptrl_torchrl.run import (
     CollectSettings,
+    Driver,
     EvalSettings,
     LogSettings,
     OptimSettings,
@@ -27,6 +28,7 @@ from aptrl_torchrl.run import (
 )
 from aptrl_torchrl.run.loggers import make_logger
 from aptrl_torchrl.run.metrics import format_summary
+from aptrl_torchrl.run.updaters import Updater
 from aptrl_torchrl.tasks import make_env
 
 # APTLoss options under `loss:` (trainers/config/apt.yaml)
@@ -128,21 +130,32 @@ def run_folders(cfg: DictConfig, base: Path) -> list[Path]:
     return [base] if len(seeds) == 1 else [base / f"seed{seed}" for seed in seeds]
 
 
+def scratch_seeds(cfg: DictConfig, seeds: Sequence[int]) -> list[int]:
+    """Scratch siblings' seeds: `tau.scratch_seed` (+ k for the k-th run), or seed + 1000."""
+    if cfg.tau.scratch_seed is None:
+        return [seed + 1000 for seed in seeds]
+    return [int(cfg.tau.scratch_seed) + k for k in range(len(seeds))]
+
+
 def build_runs(
     cfg: DictConfig,
     algorithm: str,
     build_loss: Callable[[EnvBase], tuple[Any, Any]],
-    folders: Sequence[Path],
-    seeds: Sequence[int],
     tracked: Sequence[str] = (),
-    wandb: bool = True,
     source_eval: bool = False,
+    siblings_of: Sequence[Run] | None = None,
 ) -> list[Run]:
-    """One `Run` per seed: its `config.yaml`, logger, env and `build_loss(env)`'s loss.
+    """One `Run` per seed of `cfg` (its `config.yaml`, logger, env and `build_loss(env)`'s loss,
+    initialised under the run's seed), in the Hydra output folder.
 
-    The loss's networks are initialised under the run's seed. `source_eval`: also evaluate the
-    loss's source actor (APT-RL). `wandb=False`: CSV logs only (scratch siblings).
+    `source_eval`: also evaluate the loss's source actor (APT-RL). `siblings_of`: one scratch
+    sibling per run, in `<run>/scratch` with `scratch_seeds`, CSV logs only.
     """
+    if siblings_of is None:
+        seeds, folders = seeds_of(cfg), run_folders(cfg, output_folder())
+    else:
+        seeds = scratch_seeds(cfg, [run.seed for run in siblings_of])
+        folders = [run.folder / "scratch" for run in siblings_of]
     runs = []
     for seed, folder in zip(seeds, folders, strict=True):
         settings = run_settings(cfg, seed, algorithm, tracked)
@@ -150,7 +163,7 @@ def build_runs(
         config = OmegaConf.to_container(cfg, resolve=True)
         config.update(seed=seed, seeds=None)
         OmegaConf.save(OmegaConf.create(config), folder / "config.yaml")
-        mode = cfg.wandb.mode if wandb else "disabled"
+        mode = cfg.wandb.mode if siblings_of is None else "disabled"
         logger = make_logger(
             folder, f"{algorithm}-{cfg.task}-s{seed}", config, mode, cfg.wandb.project
         )
@@ -160,6 +173,15 @@ def build_runs(
         source = loss.source_actor_network if source_eval else None
         runs.append(Run(settings, folder, loss, actor, env=env, source_actor=source, logger=logger))
     return runs
+
+
+def train(
+    cfg: DictConfig, updaters: Sequence[Updater], hooks: Sequence = (), shown: int | None = None
+) -> list[RunResult]:
+    """The `Driver` over `updaters`; prints the first `shown` runs' folders and summaries."""
+    results = Driver(updaters, hooks, progress_bar=cfg.progress_bar).train()
+    print_results(results[:shown])
+    return results
 
 
 def print_results(results: Sequence[RunResult]) -> None:

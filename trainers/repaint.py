@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import eval_settings, output_folder, print_results, source_path
+from hydra_settings import eval_settings, output_folder, source_path, train
 from omegaconf import DictConfig, OmegaConf
 
 from aptrl_torchrl.checkpoint import load_source
 from aptrl_torchrl.models import make_actor, make_value
 from aptrl_torchrl.objectives import REPAINTLoss
-from aptrl_torchrl.run import CollectSettings, Driver, LogSettings, OptimSettings, Run, RunSettings
+from aptrl_torchrl.run import CollectSettings, LogSettings, OptimSettings, Run, RunSettings
 from aptrl_torchrl.run.loggers import make_logger
 from aptrl_torchrl.run.repaint_updater import PPOSettings, REPAINTUpdater, minibatch_buffer
 from aptrl_torchrl.tasks import make_env
@@ -68,14 +68,14 @@ def main(cfg: DictConfig) -> None:
         critic_params=loss.critic_network_params,
         logger=logger,
         metadata={"critic": "state_value"},
-        buffer=minibatch_buffer(frames, ppo.minibatch),
+        buffer=minibatch_buffer(frames, ppo.minibatch, cfg.device),
     )
     updater = REPAINTUpdater(
         [run],
         [source],
         PPOSettings(ppo.epochs, ppo.gamma, ppo.lmbda, ppo.max_grad_norm),
     )
-    print_results(Driver([updater], progress_bar=cfg.progress_bar).train())
+    train(cfg, [updater])
 
 
 if __name__ == "__main__":

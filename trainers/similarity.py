@@ -46,7 +46,7 @@ def main(cfg: DictConfig) -> None:
         raise ValueError(f"Unknown family {cfg.family!r}; choose one of {list(FAMILIES)}.")
     torch.set_num_threads(cfg.threads)
     prefix = FAMILIES[cfg.family]
-    config = TrainConfig(**cfg.train, seed=cfg.seed)
+    config = TrainConfig(**cfg.train, seed=cfg.seed, device=cfg.device)
     models = {}
     for level in tqdm(LEVELS, desc=f"fitting {prefix} models"):
         models[level] = TaskModels.fit(f"{prefix}/{level}", cfg.transitions, cfg.seed, config)

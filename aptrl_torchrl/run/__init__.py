@@ -4,6 +4,7 @@ runs = [Run(settings, folder, *build_sac_loss(env, sac), env=env) for ...]
 results = Driver([make_updater(runs, fast=True)]).train()
 """
 
+from ..device import resolve_device
 from . import evaluation
 from .driver import Driver
 from .losses import build_apt_loss, build_sac_loss, build_source_sac_loss, make_actor_critic
@@ -15,7 +16,6 @@ from .settings import (
     OptimSettings,
     RunSettings,
     SACSettings,
-    resolve_device,
 )
 from .torchrl_hooks import EvaluationHook, RelativeTransferHook, ReplayBufferHook
 from .updaters import EagerUpdater, FusedUpdater, make_updater

@@ -265,7 +265,8 @@ class FusedUpdate(nn.Module):
 
     # -- the objective --------------------------------------------------------------------
     def _noise(self, shape: tuple[int, ...]) -> Tensor:
-        return torch.stack([torch.randn(shape, generator=g) for g in self.generators])
+        draws = torch.stack([torch.randn(shape, generator=g) for g in self.generators])
+        return draws.to(self.centre.device)  # the generators are CPU streams
 
     def _sample(self, net_out: Tensor, noise: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor]:
         """TanhNormal's reparametrised action, its log-prob, loc and scale."""

@@ -26,6 +26,7 @@ from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives.value import GAE
 
+from ..device import resolve_device
 from ..tasks import make_env
 from .run import Run
 
@@ -40,10 +41,12 @@ class PPOSettings:
     max_grad_norm: float = 0.5
 
 
-def minibatch_buffer(size: int, batch_size: int) -> TensorDictReplayBuffer:
+def minibatch_buffer(size: int, batch_size: int, device: str = "cpu") -> TensorDictReplayBuffer:
     """A buffer of one iteration's transitions, sampled in minibatches without replacement."""
     return TensorDictReplayBuffer(
-        storage=LazyTensorStorage(size), sampler=SamplerWithoutReplacement(), batch_size=batch_size
+        storage=LazyTensorStorage(size, device=resolve_device(device)),
+        sampler=SamplerWithoutReplacement(),
+        batch_size=batch_size,
     )
 
 
@@ -71,14 +74,17 @@ class REPAINTUpdater:
             iter(
                 Collector(
                     make_env(run.settings.task, seed=run.seed + 1),
-                    source,
+                    source.to(run.device),
                     frames_per_batch=frames,
                     total_frames=-1,
+                    policy_device=run.device,
+                    env_device="cpu",
+                    storing_device=run.device,
                 )
             )
             for run, source in zip(self.runs, sources, strict=True)
         ]
-        self.instances = [minibatch_buffer(frames, minibatch) for _ in self.runs]
+        self.instances = [minibatch_buffer(frames, minibatch, run.device) for run in self.runs]
         self.optimizers = [
             torch.optim.Adam(
                 [p for p in run.loss.parameters() if p.requires_grad], settings.optim.lr
@@ -93,11 +99,11 @@ class REPAINTUpdater:
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
                 with run.rng.active():
-                    out.append(run.actor(td))
+                    out.append(run.actor(td.to(run.device)).cpu())
         return torch.stack(out)
 
     def observe(self, batch: TensorDictBase) -> None:
-        self._batch = batch
+        self._batch = batch.to(self.runs[0].device)
 
     def update(self) -> list[TensorDictBase]:
         return [

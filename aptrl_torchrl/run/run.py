@@ -26,11 +26,12 @@ from torchrl.objectives import LossModule
 from torchrl.record.loggers import Logger
 
 from ..checkpoint import save_checkpoint
+from ..device import resolve_device
 from ..models import actor_network_widths
 from ..tasks import make_env
 from .evaluation import Evaluator, on_device
 from .metrics import LossMeans, MetricsTable, summarize
-from .settings import RunSettings, resolve_device
+from .settings import RunSettings
 
 
 class RunRNG:
@@ -103,8 +104,8 @@ class Run:
         self.env = env if env is not None else make_env(settings.task, seed=settings.seed)
         self.eval_env = make_env(settings.task, seed=settings.eval.seed)
         self.loss = loss.to(self.device)
-        self.actor = actor
-        self.source_actor = source_actor
+        self.actor = actor.to(self.device)
+        self.source_actor = None if source_actor is None else source_actor.to(self.device)
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
@@ -128,7 +129,7 @@ class Run:
             on_device(actor, self.device),
             MetricsTable(self.folder / "metrics.csv"),
             settings.eval,
-            None if source_actor is None else on_device(source_actor, self.device),
+            None if source_actor is None else on_device(self.source_actor, self.device),
         )
 
     # -- what the updater and the driver report -------------------------------------------

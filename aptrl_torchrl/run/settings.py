@@ -9,8 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import torch
-
 PAPER_HIDDEN = (200, 200, 200, 200)
 
 
@@ -139,15 +137,3 @@ class RunSettings:
     @property
     def updates_per_batch(self) -> int:
         return int(self.collect.frames_per_batch * self.optim.utd)
-
-
-def resolve_device(device: str | torch.device) -> torch.device:
-    """``cpu``, ``cuda`` (``cuda:1``, ...) or ``auto`` (cuda when available) as a device."""
-    if str(device) == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    device = torch.device(device)
-    if device.type not in ("cpu", "cuda"):
-        raise ValueError(f"device must be cpu, cuda or auto, got {str(device)!r}.")
-    if device.type == "cuda" and not torch.cuda.is_available():
-        raise ValueError("device=cuda, but torch sees no CUDA device; use device=cpu or auto.")
-    return device

@@ -6,6 +6,7 @@ defaults:
 family: halfcheetah-damping   # halfcheetah-damping | halfcheetah-reward | ant | humanoid
 transitions: 10000            # m random-policy transitions per task
 seed: 0
+device: cpu                   # cpu | cuda | auto: where the models train
 threads: 1
 variant: text                 # text | pseudocode | model_gap | calibrated (all are printed)
 train:

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
+from ...device import resolve_device
+
 
 @dataclass(frozen=True)
 class Transitions:
@@ -124,6 +126,7 @@ class TrainConfig:
     lr: float = 1e-3
     patience: int = 5  # epochs without a better held-out loss before stopping
     seed: int = 0
+    device: str = "cpu"  # cpu | cuda | auto: where the models train (they are returned on cpu)
 
 
 def train_model(
@@ -134,8 +137,10 @@ def train_model(
 ) -> DynamicsModel | RewardModel:
     """MSE on normalised targets with Adam; returns the model at its best held-out loss."""
     torch.manual_seed(config.seed)
-    inputs, targets = model.io(train)
-    valid_inputs, valid_targets = model.io(valid)
+    device = resolve_device(config.device)
+    model.to(device)
+    inputs, targets = (t.to(device) for t in model.io(train))
+    valid_inputs, valid_targets = (t.to(device) for t in model.io(valid))
     model.net.fit_normalisation(inputs, targets)
     norm = model.net
     scaled = (targets - norm.out_mean) / norm.out_std
@@ -143,7 +148,7 @@ def train_model(
     optimizer = torch.optim.Adam(model.parameters(), lr=config.lr)
     best, best_state, stale = float("inf"), copy.deepcopy(model.state_dict()), 0
     for _ in range(config.epochs):
-        for batch in torch.randperm(len(inputs)).split(config.batch_size):
+        for batch in torch.randperm(len(inputs), device=device).split(config.batch_size):
             loss = nn.functional.mse_loss(norm.normalised(inputs[batch]), scaled[batch])
             optimizer.zero_grad()
             loss.backward()
@@ -157,4 +162,4 @@ def train_model(
             if stale >= config.patience:
                 break
     model.load_state_dict(best_state)
-    return model
+    return model.to("cpu")
