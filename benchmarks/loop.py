@@ -13,7 +13,8 @@ frames:
 
 Variants alternate in chunks of `--frames` frames per run, `--rounds` times, after a warm-up
 past the random frames; the table gives total frames/s, the time split into env (env steps and
-acting), buffer (extends) and update (sampling, losses, backward, Adam, target update), the
+acting), buffer (extends), update (sampling, losses, backward, Adam, target update) and eval
+(with `--eval-interval`: the scripts' evaluation of the target and source actors), the
 update's share of the loop, and each variant's ratio to ``apt-fast``.
 """
 
@@ -46,14 +47,19 @@ TASK = "halfcheetah/damping/T1"
 SAC = SACSettings()  # the paper's 200x4
 
 
-def make_run(algorithm: str, seed: int, folder: Path, device: str) -> Run:
+def make_run(
+    algorithm: str, seed: int, folder: Path, device: str, eval_interval: int | None = None
+) -> Run:
+    evaluation = EvalSettings(interval=10**9, episodes=1, max_steps=10)
+    if eval_interval:  # the scripts' evaluation: 5 deterministic episodes of up to 1000 steps
+        evaluation = EvalSettings(interval=eval_interval)
     settings = RunSettings(
         task=TASK,
         seed=seed,
         algorithm=algorithm,
         device=device,
         collect=CollectSettings(10**9, 50, init_random_frames=100),
-        eval=EvalSettings(interval=10**9, episodes=1, max_steps=10),
+        eval=evaluation,
         log=LogSettings(wandb_mode="disabled"),
     )
     env = make_env(TASK, seed=seed)
@@ -62,12 +68,15 @@ def make_run(algorithm: str, seed: int, folder: Path, device: str) -> Run:
         loss, actor = build_sac_loss(env, SAC)
     else:
         loss, actor = build_apt_loss(env, resolve_source(TASK), SAC)
-    return Run(settings, folder / f"{algorithm}{seed}", loss, actor, env=env)
+    source = None if algorithm == "sac" else loss.source_actor_network
+    return Run(settings, folder / f"{algorithm}{seed}", loss, actor, env=env, source_actor=source)
 
 
-def build(name: str, runs: int, folder: Path, device: str) -> Driver:
+def build(name: str, runs: int, folder: Path, device: str, eval_interval: int | None) -> Driver:
     algorithm = "sac" if name == "sac" else "apt"
-    members = [make_run(algorithm, seed, folder / name, device) for seed in range(runs)]
+    members = [
+        make_run(algorithm, seed, folder / name, device, eval_interval) for seed in range(runs)
+    ]
     driver = Driver([make_updater(members, fast=name.startswith("apt-fast"))], progress_bar=False)
     driver.start()
     return driver
@@ -89,6 +98,12 @@ def main() -> None:
     parser.add_argument("--ensemble", type=int, default=0, help="also K runs in one driver")
     parser.add_argument("--device", default="cpu", help="cpu | cuda | auto")
     parser.add_argument("--skip-eager", action="store_true", help="only the fused variants")
+    parser.add_argument(
+        "--eval-interval",
+        type=int,
+        default=None,
+        help="include evaluation (5 episodes of 1000 steps, target and source) every N frames",
+    )
     args = parser.parse_args()
     warnings.filterwarnings("ignore")
     torch.set_num_threads(args.threads)
@@ -98,7 +113,8 @@ def main() -> None:
         variants[f"apt-fast-{args.ensemble}"] = args.ensemble
     with tempfile.TemporaryDirectory() as tmp:
         drivers = {
-            name: build(name, runs, Path(tmp), args.device) for name, runs in variants.items()
+            name: build(name, runs, Path(tmp), args.device, args.eval_interval)
+            for name, runs in variants.items()
         }
         for driver in drivers.values():  # past the random frames, and a warm-up
             advance(driver, 300)
@@ -111,9 +127,9 @@ def main() -> None:
     device = drivers["apt-fast"].runs[0].device
     print(
         f"threads={args.threads} rounds={args.rounds} frames/chunk/run={args.frames} "
-        f"device={device}"
+        f"device={device} eval every {args.eval_interval or 'never'}"
     )
-    columns = ("frames/s", "env", "buffer", "update", "update %", "vs fast")
+    columns = ("frames/s", "env", "buffer", "update", "eval", "update %", "vs fast")
     print(f"{'variant':<12}" + "".join(f"{c:>9}" for c in columns))
     base = frames_each / walls["apt-fast"]
     for name, driver in drivers.items():
@@ -122,7 +138,7 @@ def main() -> None:
         share = t["update"] / walls[name]
         print(
             f"{name:<12}{rate:>9.1f}{t['env']:>8.1f}s{t['buffer']:>8.1f}s{t['update']:>8.1f}s"
-            f"{100 * share:>8.1f}%{rate / base:>8.2f}x"
+            f"{t['eval']:>8.1f}s{100 * share:>8.1f}%{rate / base:>8.2f}x"
         )
 
 

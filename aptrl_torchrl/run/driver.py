@@ -24,9 +24,10 @@ from typing import Any
 
 import torch
 from tensordict import TensorDictBase
-from torchrl.envs import SerialEnv
+from torchrl.envs import EnvBase, SerialEnv
 from tqdm import tqdm
 
+from .evaluation import evaluate_policies
 from .run import Run, RunResult
 from .updaters import Updater
 
@@ -56,6 +57,11 @@ def train_interruptibly(train: Callable[[], None], request_stop: Callable[[], No
     return bool(requested)
 
 
+def batched(envs: Sequence[EnvBase]) -> SerialEnv:
+    """The given envs as one torchrl `SerialEnv` (each keeps its own seed and transforms)."""
+    return SerialEnv(len(envs), [lambda env=env: env for env in envs])
+
+
 class Driver:
     """Steps the runs of `updaters` together; `relative_transfer` hooks compute tau.
 
@@ -76,8 +82,13 @@ class Driver:
         self.progress_bar = progress_bar
         collect = self.runs[0].settings.collect
         self.total_frames, self.frames_per_batch = collect.total_frames, collect.frames_per_batch
-        envs = [run.env for run in self.runs]
-        self.env = SerialEnv(len(envs), [lambda env=env: env for env in envs])
+        self.env = batched([run.env for run in self.runs])
+        # every run's policy, then every source, each in its own eval env: one batched rollout
+        self.evaluated = [(run, "policy") for run in self.runs]
+        self.evaluated += [(run, "source_policy") for run in self.runs if run.source_actor]
+        self.eval_envs = [run.eval_env for run in self.runs]
+        self.eval_envs += [run.source_eval_env for run in self.runs if run.source_actor]
+        self.eval_env = batched(self.eval_envs)
         self._state: TensorDictBase | None = None
         self.timings: dict[str, float] = defaultdict(float)
         self.stop_requested = False
@@ -92,10 +103,10 @@ class Driver:
             if (s.collect.total_frames, s.collect.frames_per_batch) != (
                 first.collect.total_frames,
                 first.collect.frames_per_batch,
-            ) or s.eval.interval != first.eval.interval:
+            ) or s.eval != first.eval:
                 raise ValueError(
                     "Runs of one driver step in lockstep: they need equal total_frames, "
-                    f"frames_per_batch and eval interval ({runs[0]} and {run} differ)."
+                    f"frames_per_batch and eval settings ({runs[0]} and {run} differ)."
                 )
         folders = [run.folder.resolve() for run in runs]
         if len(set(folders)) != len(folders):
@@ -157,11 +168,24 @@ class Driver:
             self.timings["eval"] += time.perf_counter() - clock
 
     def evaluate(self) -> None:
-        """Every run's evaluation (weights synced first), then tau from the runs' metrics."""
+        """Every run's evaluation (weights synced first), then tau from the runs' metrics.
+
+        All runs' policies and APT-RL's sources are evaluated together, each in its own eval
+        env, with the episodes each would get alone (`evaluate_policies`).
+        """
         for updater in self.updaters:
             updater.sync()
+        s = self.runs[0].settings.eval
+        policies = [getattr(run.evaluator, name) for run, name in self.evaluated]
+        returns = evaluate_policies(
+            self.eval_env, self.eval_envs, policies, s.episodes, s.seed, s.max_steps
+        )
+        by_run = {}
+        for (run, name), run_returns in zip(self.evaluated, returns, strict=True):
+            by_run.setdefault(id(run), {})[name] = run_returns
         for run in self.runs:
-            run.evaluate()
+            mine = by_run[id(run)]
+            run.evaluate(mine["policy"], mine.get("source_policy"))
         for hook in self.relative_transfer:
             hook.update()
 
@@ -206,6 +230,7 @@ class Driver:
                     extra.update(hook.summary())
             results.append(run.finish(wall, interrupted, extra))
         self.env.close()
+        self.eval_env.close()
         return results
 
     def _returns(self) -> str:

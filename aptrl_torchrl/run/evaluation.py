@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import torch
 from tensordict import TensorDictBase
@@ -44,6 +44,37 @@ def evaluate_policy(
     return returns
 
 
+@torch.no_grad()
+def evaluate_policies(
+    env: EnvBase,
+    envs: Sequence[EnvBase],
+    policies: Sequence[Callable],
+    episodes: int,
+    seed: int,
+    max_steps: int = 1000,
+) -> torch.Tensor:
+    """Deterministic returns [M, episodes] of M policies stepped together: policy m acts in
+    `envs[m]`, the m-th sub-env of the batched `env` (a `SerialEnv`), and episode i of every
+    sub-env is seeded with `seed + i`. Each policy gets the episodes `evaluate_policy` gives it
+    alone; an episode ends at its first done (or `max_steps`), as `break_when_any_done` does."""
+    returns = torch.zeros(len(policies), episodes)
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        for i in range(episodes):
+            for sub_env in envs:
+                sub_env.set_seed(seed + i)
+            state = env.reset()
+            alive = torch.ones(len(policies), dtype=torch.bool)
+            for _ in range(max_steps):
+                steps = zip(policies, state.unbind(0), strict=True)
+                state["action"] = torch.stack([policy(td)["action"] for policy, td in steps])
+                transition, state = env.step_and_maybe_reset(state)
+                returns[:, i] += transition["next", "reward"].reshape(-1) * alive
+                alive &= ~transition["next", "done"].reshape(-1)
+                if not alive.any():
+                    break
+    return returns
+
+
 class Evaluator:
     """Evaluates a policy (and a `source_policy`, APT-RL's mu_psi) and appends a row to `table`.
 
@@ -74,9 +105,16 @@ class Evaluator:
         return torch.tensor(evaluate_policy(self.env, policy, s.episodes, s.seed, s.max_steps))
 
     def evaluate(
-        self, frames: int, updates: int, extra: dict[str, float] | None = None
+        self,
+        frames: int,
+        updates: int,
+        extra: dict[str, float] | None = None,
+        returns: torch.Tensor | None = None,
+        source_returns: torch.Tensor | None = None,
     ) -> dict[str, float]:
-        returns = self.returns(self.policy)
+        """A row at `frames`; `returns` (and `source_returns`) are the episodes' returns when
+        they were computed elsewhere (the `Driver` evaluates all runs together)."""
+        returns = self.returns(self.policy) if returns is None else returns
         row = {
             "frames": frames,
             "updates": updates,
@@ -85,7 +123,9 @@ class Evaluator:
             "eval_return_std": returns.std().item() if len(returns) > 1 else 0.0,
         }
         if self.source_policy is not None:
-            row["source_eval_return"] = self.returns(self.source_policy).mean().item()
+            if source_returns is None:
+                source_returns = self.returns(self.source_policy)
+            row["source_eval_return"] = source_returns.mean().item()
             self._check_erosion(row)
         row.update(extra or {})
         self.table.append(row)

@@ -103,6 +103,9 @@ class Run:
         self.seed = settings.seed
         self.env = env if env is not None else make_env(settings.task, seed=settings.seed)
         self.eval_env = make_env(settings.task, seed=settings.eval.seed)
+        self.source_eval_env = None  # the source's own copy, so both are evaluated together
+        if source_actor is not None:
+            self.source_eval_env = make_env(settings.task, seed=settings.eval.seed)
         self.loss = loss.to(self.device)
         self.actor = actor.to(self.device)
         self.source_actor = None if source_actor is None else source_actor.to(self.device)
@@ -149,11 +152,13 @@ class Run:
     def eval_due(self) -> bool:
         return self.frames >= self.next_eval
 
-    def evaluate(self) -> dict[str, float]:
-        """Evaluate now (the torchrl modules must hold the latest weights), log, checkpoint."""
-        row = self.evaluator.evaluate(
-            self.frames, self.updates, self.losses.pop(self.settings.tracked)
-        )
+    def evaluate(
+        self, returns: torch.Tensor | None = None, source_returns: torch.Tensor | None = None
+    ) -> dict[str, float]:
+        """Evaluate now (the torchrl modules must hold the latest weights), log, checkpoint;
+        `returns`, `source_returns`: the episodes' returns, when already computed."""
+        extra = self.losses.pop(self.settings.tracked)
+        row = self.evaluator.evaluate(self.frames, self.updates, extra, returns, source_returns)
         interval = self.settings.eval.interval
         self.next_eval = (self.frames // interval + 1) * interval
         if self.logger is not None:
