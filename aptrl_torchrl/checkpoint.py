@@ -65,12 +65,29 @@ def save_checkpoint(
 
 
 def read_checkpoint(path: str | Path) -> dict[str, Any]:
+    """A checkpoint's payload, loaded with `weights_only=True` (no pickled code runs).
+
+    Raises `FileNotFoundError` for a missing file and `ValueError`, naming the path, for a
+    file torch cannot read (truncated, corrupt, or holding objects other than tensors and
+    plain data), for a foreign file, and for weights holding NaN or inf.
+    """
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"No checkpoint at {path}.")
-    payload = torch.load(path, map_location="cpu", weights_only=False)
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as error:  # torch raises several types for unreadable files
+        reason = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        raise ValueError(
+            f"{path} cannot be read as a checkpoint: it is truncated, corrupt or holds more than "
+            f"tensors and plain data ({type(error).__name__}: {reason})."
+        ) from error
     if not isinstance(payload, dict) or payload.get("format") != FORMAT:
         raise ValueError(f"{path} is not an aptrl-torchrl checkpoint ({FORMAT}).")
+    for part in ("actor", "qvalue"):
+        for key, value in payload.get(part, {}).items():
+            if torch.is_tensor(value) and value.is_floating_point() and not value.isfinite().all():
+                raise ValueError(f"{path} holds NaN or inf weights ({part}: {key}); refusing it.")
     return payload
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import torch
 from tensordict.nn import NormalParamExtractor, TensorDictModule
 from torch import nn
 from torchrl.data import TensorSpec
@@ -15,6 +16,11 @@ from torchrl.modules import MLP, ProbabilisticActor, TanhNormal, ValueOperator
 
 PAPER_HIDDEN = (200, 200, 200, 200)
 OBS_KEY = "observation"
+
+
+def _float32_inputs(module: nn.Module, args: tuple) -> tuple:
+    """Cast float64 observations (a torchrl `GymEnv` without `DoubleToFloat`) to float32."""
+    return tuple(a.float() if torch.is_tensor(a) and a.dtype == torch.float64 else a for a in args)
 
 
 def make_actor(
@@ -38,6 +44,7 @@ def make_actor(
         ),
         NormalParamExtractor(scale_mapping="biased_softplus_1.0", scale_lb=1e-4),
     )
+    net.register_forward_pre_hook(_float32_inputs)  # acts on float64 envs (plain GymEnv)
     module = TensorDictModule(net, in_keys=[in_key], out_keys=["loc", "scale"])
     return ProbabilisticActor(
         module,

@@ -70,3 +70,50 @@ def test_own_source_critic_starts_from_the_checkpoint(checkpoint):
         got = getattr(loss, name).flatten_keys(".")
         for key, value in sac.qvalue_network_params.flatten_keys(".").items():
             assert torch.equal(got[key], value.detach()), (name, key)
+
+
+def test_truncated_and_garbage_files_name_the_path(checkpoint, tmp_path):
+    path, *_ = checkpoint
+    truncated = tmp_path / "truncated.pt"
+    truncated.write_bytes(path.read_bytes()[:2000])
+    garbage = tmp_path / "garbage.pt"
+    garbage.write_bytes(b"not a checkpoint at all" * 10)
+    for bad in (truncated, garbage):
+        with pytest.raises(ValueError, match=f"{bad}.*truncated, corrupt"):
+            load_source(bad)
+
+
+class Payload:
+    """An object whose unpickling would run code: `weights_only` loading refuses it."""
+
+    def __reduce__(self):
+        return (print, ("this must never run",))
+
+
+def test_pickled_code_is_refused(tmp_path, capsys):
+    unsafe = tmp_path / "unsafe.pt"
+    torch.save({"format": "aptrl-torchrl/checkpoint-v1", "actor": Payload()}, unsafe)
+    with pytest.raises(ValueError, match="unsafe.pt"):
+        load_source(unsafe)
+    assert "this must never run" not in capsys.readouterr().out
+
+
+def test_nan_weights_are_refused(checkpoint, tmp_path):
+    path, *_ = checkpoint
+    payload = torch.load(path, weights_only=True)
+    key = next(iter(payload["actor"]))
+    payload["actor"][key] = payload["actor"][key].clone().fill_(float("nan"))
+    poisoned = tmp_path / "nan.pt"
+    torch.save(payload, poisoned)
+    with pytest.raises(ValueError, match="NaN or inf"):
+        load_source(poisoned)
+
+
+def test_loaded_actor_acts_on_a_plain_float64_gym_env(checkpoint):
+    """A torchrl `GymEnv` without `DoubleToFloat` gives float64 observations."""
+    path, *_ = checkpoint
+    env = GymEnv("HalfCheetah-v5")
+    actor, _ = load_source(path, env)
+    rollout = env.rollout(5, actor)
+    assert rollout["observation"].dtype == torch.float64
+    assert rollout.shape == (5,)
