@@ -30,14 +30,25 @@
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import mujoco
+import yaml
 from torchrl.envs import Compose, DoubleToFloat, GymEnv, RewardSum, Transform, TransformedEnv
 
-from .transforms import BodyGeometry, GeomEdit, JointDamping, RewardWeights, read_reward_terms
+from .transforms import (
+    BodyGeometry,
+    GeomEdit,
+    JointDamping,
+    ModelParams,
+    MujocoModelTransform,
+    RewardWeights,
+    read_reward_terms,
+)
 
 LEVELS = ("source", "T1", "T2", "T3", "T4")
 
@@ -207,15 +218,79 @@ TASKS: dict[str, TaskSpec] = {
 }
 
 
+PAPER_TASKS = tuple(TASKS)
+
+
 def list_tasks() -> list[str]:
-    """All 20 task names: four families, each a source and targets T1-T4."""
+    """The task names: the paper's 20 (four families, each a source and targets T1-T4), then
+    those added with `register_task`."""
     return list(TASKS)
 
 
+def register_task(
+    name: str,
+    env_id: str,
+    transforms: Sequence[Transform] | Callable[[], Sequence[Transform]] = (),
+    env_kwargs: Mapping[str, Any] | None = None,
+    overwrite: bool = False,
+) -> TaskSpec:
+    """Add a task: the gymnasium env `env_id` (with `env_kwargs`) and its `transforms`, e.g.
+    ``register_task("hopper/mass/T1", "Hopper-v5", [ModelParams(scale={"body_mass/torso": 2})])``.
+
+    `transforms` is a list (each env gets copies) or a function returning fresh ones. The task
+    is then accepted by `make_env`, `list_tasks` and every script's `task=`.
+    """
+    if name in PAPER_TASKS or (name in TASKS and not overwrite):
+        raise ValueError(f"Task {name!r} exists already; pick another name (or overwrite=True).")
+    if env_id not in gym.registry:
+        raise ValueError(f"Unknown gymnasium env id {env_id!r} for task {name!r}.")
+    if callable(transforms):
+        build = transforms
+    else:
+        templates = list(transforms)
+
+        def build() -> list[Transform]:
+            return [t.clone() for t in templates]
+
+    spec = TaskSpec(name, env_id, dict(env_kwargs or {}), transforms=lambda geometry: build())
+    TASKS[name] = spec
+    return spec
+
+
+def register_tasks(definitions: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """Tasks from plain data (a YAML task file): name -> ``{env_id, env_kwargs, model_params:
+    {set: {...}, scale: {...}}}``; returns the names. Re-registering a name replaces it."""
+    for name, entry in definitions.items():
+        unknown = set(entry) - {"env_id", "env_kwargs", "model_params"}
+        if unknown or "env_id" not in entry:
+            raise ValueError(
+                f"Task {name!r}: needs env_id, may have env_kwargs and model_params; "
+                f"got {sorted(entry)}."
+            )
+        params = entry.get("model_params")
+        transforms = [ModelParams(**params)] if params else []
+        register_task(name, entry["env_id"], transforms, entry.get("env_kwargs"), overwrite=True)
+    return list(definitions)
+
+
+def load_task_file(path: str | Path) -> list[str]:
+    """Register the tasks of a YAML file (the format of `register_tasks`)."""
+    definitions = yaml.safe_load(Path(path).read_text()) or {}
+    if not isinstance(definitions, dict):
+        raise ValueError(f"{path}: a task file maps task names to their definitions.")
+    return register_tasks(definitions)
+
+
 def get_task(task: str) -> TaskSpec:
-    if task not in TASKS:
-        raise ValueError(f"Unknown task {task!r}; valid tasks are: {', '.join(TASKS)}.")
-    return TASKS[task]
+    """A named task, or a plain gymnasium env id (no edits)."""
+    if task in TASKS:
+        return TASKS[task]
+    if task in gym.registry:
+        return TaskSpec(task, task)
+    raise ValueError(
+        f"Unknown task {task!r}; valid tasks are: {', '.join(TASKS)}, any gymnasium env id, "
+        "and tasks added with register_task or a task file."
+    )
 
 
 def make_env(
@@ -234,6 +309,9 @@ def make_env(
         read_reward_terms(base, list(spec.reward_terms))
     to_float = DoubleToFloat(in_keys=["observation", *(f"reward_{t}" for t in spec.reward_terms)])
     env = TransformedEnv(base, Compose(*spec.transforms(geometry), to_float, RewardSum()))
+    for transform in env.transform:
+        if isinstance(transform, MujocoModelTransform):
+            transform.check(transform.mujoco_env)  # bad names fail here, not at the first reset
     if seed is not None:
         env.set_seed(seed)
     return env

@@ -29,7 +29,7 @@ from aptrl_torchrl.run import (
 from aptrl_torchrl.run.loggers import make_logger
 from aptrl_torchrl.run.metrics import format_summary
 from aptrl_torchrl.run.updaters import Updater
-from aptrl_torchrl.tasks import make_env
+from aptrl_torchrl.tasks import make_env, register_tasks
 
 # APTLoss options under `loss:` (trainers/config/apt.yaml)
 APT_OPTIONS = (
@@ -42,6 +42,13 @@ APT_OPTIONS = (
     "source_critic",
     "source_update_start",
 )
+
+
+def register_config_tasks(cfg: DictConfig) -> None:
+    """The tasks of the selected task file (`tasks=<name>`: `config/tasks/<name>.yaml`, or
+    `<folder>/tasks/<name>.yaml` with `hydra.searchpath=[file://<folder>]`)."""
+    if cfg.get("tasks"):
+        register_tasks(OmegaConf.to_container(cfg.tasks, resolve=True))
 
 
 def output_folder() -> Path:
@@ -151,6 +158,7 @@ def build_runs(
     `source_eval`: also evaluate the loss's source actor (APT-RL). `siblings_of`: one scratch
     sibling per run, in `<run>/scratch` with `scratch_seeds`, CSV logs only.
     """
+    register_config_tasks(cfg)
     if siblings_of is None:
         seeds, folders = seeds_of(cfg), run_folders(cfg, output_folder())
     else:

@@ -25,6 +25,10 @@ class MujocoModelTransform(Transform):
     def edit(self, mujoco_env: Any) -> None:
         raise NotImplementedError
 
+    def check(self, mujoco_env: Any) -> None:
+        """Raise `ValueError` now if the edit cannot apply to this env's model (subclasses
+        override it; `make_env` calls it when it builds the env)."""
+
     @property
     def mujoco_env(self) -> Any:
         """The unwrapped gymnasium MuJoCo env under the parent TransformedEnv."""

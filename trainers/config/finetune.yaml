@@ -4,6 +4,7 @@ defaults:
   - off_policy
   - _self_
   - preset: null
+  - tasks: null      # a task family file: tasks=hopper_mass (trainers/config/tasks/)
 
 task: halfcheetah/damping/T1
 source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt of the task

@@ -5,6 +5,10 @@
 # 2048-step batches). The REPAINT values (beta_0 = 1, decay 0.9 per iteration, zeta = 0: keep
 # source samples with non-negative advantage, alpha_1 = alpha_2 = 1) are our choices, not yet
 # checked against the REPAINT paper; all are configurable.
+defaults:
+  - _self_
+  - tasks: null          # a task family file: tasks=hopper_mass (trainers/config/tasks/)
+
 task: halfcheetah/damping/T2
 source: null            # a checkpoint; null: the shipped checkpoints/<robot>_source.pt
 seed: 0

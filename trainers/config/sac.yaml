@@ -4,3 +4,4 @@ defaults:
   - off_policy
   - _self_
   - preset: null
+  - tasks: null      # a task family file: tasks=hopper_mass (trainers/config/tasks/)
