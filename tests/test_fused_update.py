@@ -255,3 +255,28 @@ def test_fast_acting_draws_the_actors_sample(bounds):
     centre, half_range = action_box(actor)
     sampled = F.tanh_normal_action(out["loc"], out["scale"], draws[0], centre, half_range)
     torch.testing.assert_close(sampled, out["action"], atol=1e-6, rtol=1e-6)
+
+
+def test_gradient_clipping_is_per_run_as_clip_grad_norm():
+    """Each run's gradient is clipped to the total norm over its own parameters only."""
+    fused = FusedUpdate([make_loss("apt", seed=s) for s in (0, 10)], lr=1e-3, alpha_lr=1e-3)
+    batch = random_batch(16, seed=3)
+    stacked = torch.stack([batch, random_batch(16, seed=4)])
+    sum(v.sum() for k, v in fused(stacked).items() if k.startswith("loss_")).backward()
+    params = [p for g in fused.optimizer.param_groups for p in g["params"] if p.grad is not None]
+    before = [p.grad.clone() for p in params]
+    per_run = [torch.cat([g.reshape(2, -1)[k] for g in before]).norm() for k in range(2)]
+    max_norm = float(min(per_run)) * 0.5 + float(max(per_run)) * 0.5  # between the two
+    norms = fused.clip_per_run(max_norm)
+    torch.testing.assert_close(norms, torch.stack(per_run))
+    for k in range(2):  # torch's clip_grad_norm_ on run k's gradients alone
+        reference = []
+        for g in before:
+            param = torch.nn.Parameter(torch.zeros_like(g.reshape(2, -1)[k]))
+            param.grad = g.reshape(2, -1)[k].clone()
+            reference.append(param)
+        torch.nn.utils.clip_grad_norm_(reference, max_norm)
+        for p, ref in zip(params, reference, strict=True):
+            torch.testing.assert_close(p.grad.reshape(2, -1)[k], ref.grad)
+    clipped = [torch.cat([p.grad.reshape(2, -1)[k] for p in params]).norm() for k in range(2)]
+    assert max(clipped) <= max_norm * (1 + 1e-5) and min(clipped) == pytest.approx(min(per_run))

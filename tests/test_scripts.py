@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import signal
 import subprocess
 import sys
@@ -162,9 +163,10 @@ def test_sigterm_keeps_the_checkpoint_and_summary(tmp_path):
         time.sleep(0.5)
     process.send_signal(signal.SIGTERM)
     stdout, stderr = process.communicate(timeout=120)
-    assert process.returncode == 0, stderr[-3000:]
+    assert process.returncode == 128 + signal.SIGTERM, stderr[-3000:]  # 143, as shells expect
     assert "Interrupted" in stdout
-    assert (tmp_path / "summary.json").is_file()
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["status"] == "interrupted" and "SIGTERM" in summary["reason"]
     _, info = load_source(tmp_path / "checkpoint.pt")
     assert info["metadata"]["frames"] >= 150
 

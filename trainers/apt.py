@@ -11,7 +11,16 @@ from pathlib import Path
 
 import hydra
 import torch
-from hydra_settings import apt_options, build_runs, sac_settings, source_path, tau_options, train
+from hydra_settings import (
+    apt_options,
+    build_runs,
+    sac_settings,
+    script,
+    source_path,
+    tau_options,
+    train,
+    validate,
+)
 from omegaconf import DictConfig
 
 from aptrl_torchrl.run import RelativeTransferHook, build_apt_loss, build_sac_loss, make_updater
@@ -20,9 +29,11 @@ DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
 
 
 @hydra.main(config_path="config", config_name="apt", version_base=None)
+@script
 def main(cfg: DictConfig) -> None:
     if cfg.tau.mode not in ("live", "off"):
         raise ValueError(f"tau.mode must be live or off, got {cfg.tau.mode!r}.")
+    validate(cfg, "apt")
     torch.set_num_threads(cfg.threads)
     source, sac, options = source_path(cfg), sac_settings(cfg), apt_options(cfg)
     label = "apt" if options["beta"] == "advantage" else f"apt-beta{options['beta']:g}"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import build_runs, sac_settings, source_path, train
+from hydra_settings import build_runs, sac_settings, script, source_path, train, validate
 from omegaconf import DictConfig
 
 from aptrl_torchrl.run import build_source_sac_loss, make_updater
@@ -12,6 +12,7 @@ from aptrl_torchrl.run import build_source_sac_loss, make_updater
 
 def train_from_source(cfg: DictConfig, algorithm: str) -> None:
     """SAC on `cfg.task` from the source checkpoint; shared with `trainers/zeroshot.py`."""
+    validate(cfg, algorithm)
     torch.set_num_threads(cfg.threads)
     source, sac = source_path(cfg), sac_settings(cfg)
     runs = build_runs(cfg, algorithm, lambda env: build_source_sac_loss(env, source, sac))
@@ -19,6 +20,7 @@ def train_from_source(cfg: DictConfig, algorithm: str) -> None:
 
 
 @hydra.main(config_path="config", config_name="finetune", version_base=None)
+@script
 def main(cfg: DictConfig) -> None:
     train_from_source(cfg, "finetune")
 

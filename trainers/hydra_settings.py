@@ -3,6 +3,9 @@
 
 from __future__ import annotations
 
+import functools
+import shutil
+import uuid
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -26,10 +29,14 @@ from aptrl_torchrl.run import (
     RunSettings,
     SACSettings,
 )
+from aptrl_torchrl.run.driver import NonFiniteLossError
 from aptrl_torchrl.run.loggers import make_logger
 from aptrl_torchrl.run.metrics import format_summary
 from aptrl_torchrl.run.updaters import Updater
-from aptrl_torchrl.tasks import make_env, register_tasks
+from aptrl_torchrl.tasks import get_task, make_env, register_tasks
+
+# `${run_id:}` in the run folders' names: unique per launch (several in one second included)
+OmegaConf.register_new_resolver("run_id", lambda: uuid.uuid4().hex[:8], use_cache=True)
 
 # APTLoss options under `loss:` (trainers/config/apt.yaml)
 APT_OPTIONS = (
@@ -42,6 +49,78 @@ APT_OPTIONS = (
     "source_critic",
     "source_update_start",
 )
+
+
+class ConfigError(ValueError):
+    """A config value the scripts refuse before building anything."""
+
+
+def validate(cfg: DictConfig, algorithm: str = "sac") -> None:
+    """Check the config before anything is built: seeds, threads, task and every typed
+    setting (frames, intervals, episodes, rates, device), and an APT-RL source's file."""
+    seeds = cfg.get("seeds")
+    if seeds is not None and (
+        not isinstance(seeds, Sequence) or len(seeds) == 0 or len(set(seeds)) != len(seeds)
+    ):
+        raise ConfigError(f"seeds must be null or a non-empty list of distinct ints, got {seeds}.")
+    if int(cfg.threads) < 1:
+        raise ConfigError(f"threads must be >= 1, got {cfg.threads}.")
+    register_config_tasks(cfg)
+    get_task(cfg.task)
+    eval_settings(cfg)
+    if "optim" in cfg and "utd" in cfg.optim:  # the off-policy scripts
+        run_settings(cfg, seeds_of(cfg)[0], algorithm)
+        sac_settings(cfg)
+    if cfg.get("source") is not None or algorithm in ("apt", "finetune", "zeroshot", "repaint"):
+        path = source_path(cfg)
+        if not path.is_file():
+            raise ConfigError(f"source={cfg.source}: no such checkpoint file ({path}).")
+
+
+_ARTIFACTS = {".hydra", "config.yaml", "summary.json", "logs", "wandb", "scratch"}
+
+
+def _only_artifacts(folder: Path) -> bool:
+    """Whether `folder` holds nothing but what a run writes before its first evaluation."""
+    for entry in folder.iterdir():
+        if entry.suffix == ".log" or entry.name in _ARTIFACTS:
+            continue
+        if entry.is_dir() and entry.name.startswith("seed") and _only_artifacts(entry):
+            continue
+        return False
+    return not any(folder.rglob("metrics.csv"))
+
+
+def script(main: Callable[[DictConfig], Any]) -> Callable[[DictConfig], Any]:
+    """Wrap a script's main: a bad config, source or task exits with one line (`error: ...`),
+    and a run folder with no evaluation in it is removed, so a failed start leaves nothing."""
+
+    @functools.wraps(main)
+    def wrapper(cfg: DictConfig) -> Any:
+        folder = output_folder()
+        try:
+            return main(cfg)
+        except (ValueError, FileNotFoundError, FileExistsError, NonFiniteLossError) as error:
+            _remove_if_unused(folder)
+            raise SystemExit(f"error: {error}") from None
+        except Exception:
+            _remove_if_unused(folder)
+            raise
+
+    return wrapper
+
+
+def _remove_if_unused(folder: Path) -> None:
+    """Remove a run folder without evaluations, and the empty folders above it (up to `runs`
+    under the launch directory)."""
+    cwd, folder = Path.cwd().resolve(), folder.resolve()
+    if not folder.is_dir() or folder == cwd or not _only_artifacts(folder):
+        return
+    shutil.rmtree(folder, ignore_errors=True)
+    for parent in folder.parents:
+        if parent == cwd or cwd not in parent.parents or any(parent.iterdir()):
+            break
+        parent.rmdir()
 
 
 def register_config_tasks(cfg: DictConfig) -> None:
@@ -98,6 +177,7 @@ def run_settings(
             batch_size=cfg.buffer.batch_size,
             buffer_size=cfg.buffer.size,
             target_update_rate=cfg.loss.target_update_rate,
+            grad_clip=optim.grad_clip,
         ),
         eval=eval_settings(cfg),
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
@@ -172,9 +252,9 @@ def build_runs(
         config.update(seed=seed, seeds=None)
         OmegaConf.save(OmegaConf.create(config), folder / "config.yaml")
         mode = cfg.wandb.mode if siblings_of is None else "disabled"
-        logger = make_logger(
-            folder, f"{algorithm}-{cfg.task}-s{seed}", config, mode, cfg.wandb.project
-        )
+        name = f"{algorithm}-{cfg.task}-s{seed}"
+        group = f"{algorithm}-{cfg.task}-{output_folder().name}" if len(seeds) > 1 else None
+        logger = make_logger(folder, name, config, mode, cfg.wandb.project, group)
         env = make_env(cfg.task, seed=seed)
         torch.manual_seed(seed)
         loss, actor = build_loss(env)
@@ -186,9 +266,15 @@ def build_runs(
 def train(
     cfg: DictConfig, updaters: Sequence[Updater], hooks: Sequence = (), shown: int | None = None
 ) -> list[RunResult]:
-    """The `Driver` over `updaters`; prints the first `shown` runs' folders and summaries."""
-    results = Driver(updaters, hooks, progress_bar=cfg.progress_bar).train()
+    """The `Driver` over `updaters`; prints the first `shown` runs' folders and summaries.
+
+    An interrupted run exits with 128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
+    """
+    driver = Driver(updaters, hooks, progress_bar=cfg.progress_bar)
+    results = driver.train()
     print_results(results[:shown])
+    if driver.stop_signal:
+        raise SystemExit(128 + driver.stop_signal)
     return results
 
 

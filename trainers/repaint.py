@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import eval_settings, output_folder, register_config_tasks, source_path, train
+from hydra_settings import eval_settings, output_folder, script, source_path, train, validate
 from omegaconf import DictConfig, OmegaConf
 
 from aptrl_torchrl.checkpoint import load_source
@@ -23,9 +23,10 @@ from aptrl_torchrl.tasks import make_env
 
 
 @hydra.main(config_path="config", config_name="repaint", version_base=None)
+@script
 def main(cfg: DictConfig) -> None:
+    validate(cfg, "repaint")
     torch.set_num_threads(cfg.threads)
-    register_config_tasks(cfg)
     folder = output_folder()
     folder.mkdir(parents=True, exist_ok=True)
     OmegaConf.save(cfg, folder / "config.yaml", resolve=True)

@@ -7,10 +7,12 @@ from __future__ import annotations
 
 import hydra
 from finetune import train_from_source
+from hydra_settings import script
 from omegaconf import DictConfig
 
 
 @hydra.main(config_path="config", config_name="zeroshot", version_base=None)
+@script
 def main(cfg: DictConfig) -> None:
     if cfg.optim.utd != 0:
         raise ValueError("Zero-shot transfer never updates: keep optim.utd=0.")

@@ -32,29 +32,49 @@ from .run import Run, RunResult
 from .updaters import Updater
 
 
-def train_interruptibly(train: Callable[[], None], request_stop: Callable[[], None]) -> bool:
-    """Run `train()`; Ctrl-C or SIGTERM asks it to stop after the current batch.
+class StopNow(Exception):
+    """A second Ctrl-C / SIGTERM: stop at the next safe point (between two env steps or two
+    updates), without the final evaluation."""
 
-    The first signal calls `request_stop()`, so training ends between two batches, never inside
-    an update; a second signal interrupts at once. Returns whether a stop was requested.
+
+class NonFiniteLossError(RuntimeError):
+    """A loss term of a run became NaN or inf."""
+
+
+def train_interruptibly(
+    train: Callable[[], None], request_stop: Callable[[], None], stop_now: Callable[[], None]
+) -> int:
+    """Run `train()`; returns the number of the signal that stopped it (0: none).
+
+    The first Ctrl-C or SIGTERM calls `request_stop()` (stop after the current batch); a
+    further one calls `stop_now()`, after which `train` raises `StopNow` at its next safe point.
+    A signal never interrupts an update halfway.
     """
-    requested = []
+    received: list[int] = []
 
     def handler(signum: int, frame: Any) -> None:
-        if requested:
-            raise KeyboardInterrupt
-        requested.append(signum)
-        request_stop()
+        received.append(signum)
+        (request_stop if len(received) == 1 else stop_now)()
 
     previous = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         train()
-    except KeyboardInterrupt:
-        requested.append(signal.SIGINT)
+    except StopNow:
+        pass
     finally:
         for sig, old_handler in previous.items():
             signal.signal(sig, old_handler)
-    return bool(requested)
+    return received[0] if received else 0
+
+
+def check_finite(run: Run, losses: TensorDictBase) -> None:
+    """Raise `NonFiniteLossError` naming the first non-finite loss term of `run`."""
+    for key, value in losses.items():
+        if not torch.isfinite(value).all():
+            raise NonFiniteLossError(
+                f"{key} of {run} became {value.flatten()[0].item()} in the updates at "
+                f"{run.frames} frames: training stopped; the last good checkpoint is kept."
+            )
 
 
 def batched(envs: Sequence[EnvBase]) -> SerialEnv:
@@ -92,6 +112,8 @@ class Driver:
         self._state: TensorDictBase | None = None
         self.timings: dict[str, float] = defaultdict(float)
         self.stop_requested = False
+        self.stopping_now = False
+        self.stop_signal = 0  # the signal that stopped the last `train` (0: none)
 
     @staticmethod
     def _check(runs: Sequence[Run]) -> None:
@@ -120,6 +142,15 @@ class Driver:
         """Stop `train` after the current batch (Ctrl-C, SIGTERM)."""
         self.stop_requested = True
 
+    def stop_now(self) -> None:
+        """Stop `train` at the next safe point (a second Ctrl-C or SIGTERM)."""
+        self.stopping_now = True
+
+    def safe_point(self) -> None:
+        """Between two env steps or two updates: raise `StopNow` if asked to."""
+        if self.stopping_now:
+            raise StopNow
+
     # -- one batch ------------------------------------------------------------------------
     def _act(self, tensordict: TensorDictBase) -> TensorDictBase:
         if len(self.updaters) == 1:
@@ -138,6 +169,7 @@ class Driver:
             self._state = self.env.reset()
         steps = []
         for _ in range(frames):
+            self.safe_point()
             transition, self._state = self.env.step_and_maybe_reset(self._act(self._state))
             steps.append(transition)
         return torch.stack(steps, dim=1)
@@ -159,7 +191,8 @@ class Driver:
         self.timings["buffer"], clock = self.timings["buffer"] + now - clock, now
         for updater in self.updaters:
             if updater.updates_per_batch and updater.runs[0].frames >= updater.first_update:
-                for run, losses in zip(updater.runs, updater.update(), strict=True):
+                for run, losses in zip(updater.runs, updater.update(self.safe_point), strict=True):
+                    check_finite(run, losses)
                     run.record_losses(losses, updater.updates_per_batch)
         now = time.perf_counter()
         self.timings["update"], clock = self.timings["update"] + now - clock, now
@@ -196,10 +229,32 @@ class Driver:
             self.evaluate()
 
     def train(self) -> list[RunResult]:
-        """Train to `total_frames` (or a stop request); every run's result."""
+        """Train to `total_frames` (or a stop request); every run's result.
+
+        Each run's `summary.json` says `running` during training and then `completed`,
+        `interrupted` (a signal; `stop_signal` holds it) or `failed` (an exception, a NaN loss:
+        then it is raised again after the summaries are written, and no evaluation or
+        checkpoint follows the failure).
+        """
         clock = time.perf_counter()
-        interrupted = train_interruptibly(self._loop, self.request_stop)
-        return self.finish(time.perf_counter() - clock, interrupted)
+        for run in self.runs:
+            run.start()
+        try:
+            self.stop_signal = train_interruptibly(self._loop, self.request_stop, self.stop_now)
+        except Exception as error:
+            wall = time.perf_counter() - clock
+            reason = f"{type(error).__name__}: {error}"
+            for run in self.runs:
+                run.finish(wall, "failed", reason, self._tau_summary(run))
+            self._close()
+            raise
+        wall = time.perf_counter() - clock
+        if not self.stop_signal:
+            return self.finish(wall)
+        name = signal.Signals(self.stop_signal).name
+        if self.stopping_now:
+            return self.finish(wall, "interrupted", f"{name} twice: stopped at once", final=False)
+        return self.finish(wall, "interrupted", f"{name}: stopped after a batch")
 
     def _loop(self) -> None:
         self.start()
@@ -215,23 +270,35 @@ class Driver:
         finally:
             bar.close()
 
-    def finish(self, wall: float, interrupted: bool = False) -> list[RunResult]:
-        """A final evaluation (unless the last batch had one), then each run's summary."""
-        if any(run.last_row is None or run.last_row["frames"] < run.frames for run in self.runs):
+    def finish(
+        self,
+        wall: float,
+        status: str = "completed",
+        reason: str | None = None,
+        final: bool = True,
+    ) -> list[RunResult]:
+        """A final evaluation (`final`, unless the last batch had one), then each run's
+        summary with `status` and `reason`."""
+        due = any(run.last_row is None or run.last_row["frames"] < run.frames for run in self.runs)
+        if final and due:
             self.evaluate()
         else:
             for updater in self.updaters:
                 updater.sync()
-        results = []
-        for run in self.runs:
-            extra = {}
-            for hook in self.relative_transfer:
-                if hook.run is run:
-                    extra.update(hook.summary())
-            results.append(run.finish(wall, interrupted, extra))
+        results = [run.finish(wall, status, reason, self._tau_summary(run)) for run in self.runs]
+        self._close()
+        return results
+
+    def _tau_summary(self, run: Run) -> dict[str, float]:
+        extra: dict[str, float] = {}
+        for hook in self.relative_transfer:
+            if hook.run is run:
+                extra.update(hook.summary())
+        return extra
+
+    def _close(self) -> None:
         self.env.close()
         self.eval_env.close()
-        return results
 
     def _returns(self) -> str:
         """The runs' last eval returns for the progress bar (APT-RL: also the source's)."""

@@ -139,6 +139,8 @@ class FusedUpdate(nn.Module):
             different one raises.
         target_update_rate: Polyak rate of the target critics (`SoftUpdate`'s tau).
         seeds: one seed per run for its own generator of the actors' sampling noise.
+        grad_clip: clip each run's gradient to this total norm, as `clip_grad_norm_` over the
+            run's own parameters would (None: no clipping).
     """
 
     def __init__(
@@ -151,6 +153,7 @@ class FusedUpdate(nn.Module):
         gamma: float | None = None,
         target_update_rate: float = 0.005,
         seeds: Sequence[int] | None = None,
+        grad_clip: float | None = None,
     ) -> None:
         super().__init__()
         first = losses[0]
@@ -168,6 +171,7 @@ class FusedUpdate(nn.Module):
         self.k = len(losses)
         self.apt = isinstance(first, APTLoss)
         self.gamma, self.target_update_rate = gamma, target_update_rate
+        self.grad_clip = grad_clip
         self.loss_function = first.loss_function
         self.min_log_alpha, self.max_log_alpha = first.min_log_alpha, first.max_log_alpha
         actor = first.actor_network
@@ -414,6 +418,25 @@ class FusedUpdate(nn.Module):
         )
         return out
 
+    @torch.no_grad()
+    def clip_per_run(self, max_norm: float) -> Tensor:
+        """Scale each run's gradients to total norm <= `max_norm`; the runs' norms [K].
+
+        Every trained tensor has the runs' members first, run by run (K actors, 2K critics, K
+        log alphas), so `grad.view(K, -1)` holds one run per row.
+        """
+        grads = [
+            p.grad
+            for group in self.optimizer.param_groups
+            for p in group["params"]
+            if p.grad is not None
+        ]
+        norms = torch.stack([g.reshape(self.k, -1).pow(2).sum(1) for g in grads]).sum(0).sqrt()
+        scale = (max_norm / (norms + 1e-6)).clamp(max=1.0)
+        for g in grads:
+            g.view(self.k, -1).mul_(scale.unsqueeze(1))
+        return norms
+
     # -- one update -----------------------------------------------------------------------
     def step(
         self, batch: TensorDictBase | Mapping, noise: Sequence[Tensor] | None = None
@@ -423,6 +446,8 @@ class FusedUpdate(nn.Module):
         total = sum(v.sum() for key, v in out.items() if key.startswith("loss_"))
         self.optimizer.zero_grad(set_to_none=True)
         total.backward()
+        if self.grad_clip is not None:
+            self.clip_per_run(self.grad_clip)
         self.optimizer.step()
         with torch.no_grad():
             torch._foreach_lerp_(

@@ -51,8 +51,13 @@ def make_logger(
     config: dict[str, Any],
     wandb_mode: str = "offline",
     wandb_project: str = "aptrl-torchrl",
+    wandb_group: str | None = None,
 ) -> FanOutLogger:
-    """CSV logs under `run_dir/logs`; W&B in `wandb_mode` ("offline", "online" or "disabled")."""
+    """CSV logs under `run_dir/logs`; W&B in `wandb_mode` ("offline", "online" or "disabled").
+
+    Every call opens a W&B run of its own (several runs in one process never share one), in
+    `wandb_group` when given (e.g. the seeds of one `seeds=[...]` launch).
+    """
     if wandb_mode not in ("offline", "online", "disabled"):
         raise ValueError(f"wandb_mode must be offline, online or disabled, got {wandb_mode!r}.")
     loggers: list[Logger] = [CSVLogger(exp_name="logs", log_dir=str(run_dir))]
@@ -65,6 +70,8 @@ def make_logger(
                 project=wandb_project,
                 config=config,
                 log_env_packages=False,
+                group=wandb_group,
+                reinit="create_new",
             )
         )
     logger = FanOutLogger(loggers)

@@ -15,7 +15,7 @@ frames REPAINT has used as many target-task interactions as the off-policy runs.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import torch
@@ -105,13 +105,15 @@ class REPAINTUpdater:
     def observe(self, batch: TensorDictBase) -> None:
         self._batch = batch.to(self.runs[0].device)
 
-    def update(self) -> list[TensorDictBase]:
+    def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         return [
-            self._iteration(k, run, batch)
+            self._iteration(k, run, batch, safe_point)
             for k, (run, batch) in enumerate(zip(self.runs, self._batch.unbind(0), strict=True))
         ]
 
-    def _iteration(self, k: int, run: Run, batch: TensorDictBase) -> TensorDictBase:
+    def _iteration(
+        self, k: int, run: Run, batch: TensorDictBase, safe_point: Callable[[], None]
+    ) -> TensorDictBase:
         loss, advantage = run.loss, self.advantages[k]
         with torch.no_grad(), run.rng.active():
             advantage(batch)
@@ -130,6 +132,7 @@ class REPAINTUpdater:
         total = None
         with run.rng.active():
             for _ in range(self.updates_per_batch):
+                safe_point()
                 losses = loss(run.buffer.sample())
                 if len(instances):
                     losses.set(

@@ -12,6 +12,7 @@ Run folder: `config.yaml` (written by the scripts), `metrics.csv`, `logs/` (loss
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -51,6 +52,17 @@ class RunRNG:
         finally:
             self.state = torch.get_rng_state()
             torch.set_rng_state(outer)
+
+
+def strict_json(value: Any) -> Any:
+    """`value` with every non-finite float replaced by None (JSON has no NaN)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict_json(v) for v in value]
+    return value
 
 
 @dataclass
@@ -97,6 +109,10 @@ class Run:
     ) -> None:
         self.settings = settings
         self.folder = Path(folder)
+        if (self.folder / "metrics.csv").exists():
+            raise FileExistsError(
+                f"{self.folder} already holds a run (metrics.csv): give each run its own folder."
+            )
         self.folder.mkdir(parents=True, exist_ok=True)
         self.device = resolve_device(settings.device)
         self.algorithm = settings.algorithm
@@ -187,18 +203,40 @@ class Run:
             metadata={"algorithm": self.algorithm, "seed": self.seed, **self.metadata, **row},
         )
 
+    def write_summary(self, summary: dict[str, Any]) -> None:
+        """`summary.json`, atomically and as strict JSON (NaN and inf become null)."""
+        path = self.folder / "summary.json"
+        tmp = path.with_suffix(".json.tmp")
+        tmp.write_text(json.dumps(strict_json(summary), indent=2, allow_nan=False))
+        tmp.replace(path)
+
+    def start(self) -> None:
+        """Mark the run as running in `summary.json`."""
+        s = self.settings
+        self.write_summary(
+            {"algorithm": self.algorithm, "task": s.task, "seed": s.seed, "status": "running"}
+        )
+
     def finish(
-        self, wall: float, interrupted: bool = False, extra: dict[str, Any] | None = None
+        self,
+        wall: float,
+        status: str = "completed",
+        reason: str | None = None,
+        extra: dict[str, Any] | None = None,
     ) -> RunResult:
-        """The summary (also `summary.json`) and the result; closes the logger."""
+        """The summary (also `summary.json`) with its `status` (completed, interrupted or
+        failed) and `reason`, and the result; closes the logger."""
         rows = self.rows()
         s = self.settings
-        summary = summarize(rows, wall, self.algorithm, s.task, s.seed, s.tracked)
+        summary = {"algorithm": self.algorithm, "task": s.task, "seed": s.seed}
+        if rows:
+            summary = summarize(rows, wall, self.algorithm, s.task, s.seed, s.tracked)
         summary.update(extra or {})
-        (self.folder / "summary.json").write_text(json.dumps(summary, indent=2))
+        summary.update(status=status, reason=reason, run_id=self.folder.name)
+        self.write_summary(summary)
         if self.logger is not None:
             self.logger.close()
-        return RunResult(self.folder, rows, summary, interrupted)
+        return RunResult(self.folder, rows, summary, status == "interrupted")
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

@@ -40,7 +40,8 @@ class OptimSettings:
     """Adam learning rates, updates per frame, minibatch and the target critics' Polyak rate.
 
     `source_lr` is APT-RL's alpha_S (Algorithm `alg:apt_rl`) for the source actor and its
-    own critic; None: `lr`.
+    own critic; None: `lr`. `grad_clip`: clip each run's gradient to this total norm (None:
+    off, as in the paper).
     """
 
     lr: float = 3e-4
@@ -50,8 +51,11 @@ class OptimSettings:
     batch_size: int = 64
     buffer_size: int = 100_000
     target_update_rate: float = 0.005
+    grad_clip: float | None = None
 
     def __post_init__(self) -> None:
+        if self.grad_clip is not None:
+            _positive("grad_clip", self.grad_clip)
         _positive("lr", self.lr)
         _positive("alpha_lr", self.alpha_lr)
         if self.source_lr is not None:

@@ -13,7 +13,7 @@ run trained next to others is the run trained alone.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Protocol
 
 import torch
@@ -48,8 +48,8 @@ class Updater(Protocol):
     def observe(self, batch: TensorDictBase) -> None:
         """Take the runs' collected batch [K, T] (e.g. into their replay buffers)."""
 
-    def update(self) -> list[TensorDictBase]:
-        """One round of updates; each run's mean loss outputs."""
+    def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
+        """One round of updates, `safe_point()` between two; each run's mean loss outputs."""
 
     def sync(self) -> None:
         """Write the latest weights into the runs' torchrl modules."""
@@ -79,6 +79,7 @@ class _OffPolicy:
                     "All runs of one updater need the same collect and optim settings."
                 )
         self.updates_per_batch = first.updates_per_batch
+        self.grad_clip = first.optim.grad_clip
         self.first_update = first.collect.first_update
         self.warmup = first.collect.init_random_frames
         self.spec = runs[0].env.action_spec
@@ -119,7 +120,7 @@ class EagerUpdater(_OffPolicy):
         tensordict["action"] = torch.stack(actions)
         return tensordict
 
-    def update(self) -> list[TensorDictBase]:
+    def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         out = []
         for run, optimizer, target in zip(
             self.runs, self.optimizers, self.target_updates, strict=True
@@ -127,10 +128,14 @@ class EagerUpdater(_OffPolicy):
             total = None
             with run.rng.active():
                 for _ in range(self.updates_per_batch):
+                    safe_point()
                     losses = run.loss(run.buffer.sample())
                     loss = sum(v for k, v in losses.items() if k.startswith("loss_"))
                     optimizer.zero_grad(set_to_none=True)
                     loss.backward()
+                    if self.grad_clip is not None:
+                        params = [p for g in optimizer.param_groups for p in g["params"]]
+                        torch.nn.utils.clip_grad_norm_(params, self.grad_clip)
                     optimizer.step()
                     target.step()
                     losses = losses.detach()
@@ -190,6 +195,7 @@ class FusedUpdater(_OffPolicy):
             source_lr=optim.source_lr,
             target_update_rate=optim.target_update_rate,
             seeds=[run.seed for run in self.runs],
+            grad_clip=optim.grad_clip,
         ).to(runs[0].device)
         self.samplers = [MinibatchSampler(run) for run in self.runs]
         self.device = runs[0].device
@@ -209,9 +215,10 @@ class FusedUpdater(_OffPolicy):
         tensordict["action"] = action.cpu()
         return tensordict
 
-    def update(self) -> list[TensorDictBase]:
+    def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         total = None
         for _ in range(self.updates_per_batch):
+            safe_point()
             minibatch = stack_minibatches([sampler.sample() for sampler in self.samplers])
             out = self.fused.step(minibatch)
             total = out if total is None else total + out

@@ -39,4 +39,4 @@ eval:
 
 hydra:
   run:
-    dir: runs/apt/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+    dir: runs/apt/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}-${run_id:}

@@ -15,4 +15,4 @@ collector:
 
 hydra:
   run:
-    dir: runs/finetune/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+    dir: runs/finetune/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}-${run_id:}

@@ -25,6 +25,7 @@ optim:
   lr: 3.0e-4
   alpha_lr: 3.0e-4
   utd: 1.0              # gradient updates per collected frame
+  grad_clip: null       # clip each run's gradient to this total norm (null: off, as the paper)
 collector:
   total_frames: 100000
   frames_per_batch: 50  # the paper's 50 gradient updates per iteration
@@ -44,6 +45,6 @@ wandb:
 
 hydra:
   run:
-    dir: runs/sac/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+    dir: runs/sac/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}-${run_id:}
   job:
     chdir: false

@@ -48,6 +48,6 @@ wandb:
 
 hydra:
   run:
-    dir: runs/repaint/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+    dir: runs/repaint/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}-${run_id:}
   job:
     chdir: false

@@ -15,4 +15,4 @@ collector:
 
 hydra:
   run:
-    dir: runs/zeroshot/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}
+    dir: runs/zeroshot/${task}/seed${seed}-${now:%Y%m%d-%H%M%S}-${run_id:}

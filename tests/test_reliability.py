@@ -1,0 +1,142 @@
+"""Runs that say what happened: status, strict JSON, exit codes, NaN caught, bad config refused
+with nothing left behind, one folder and one W&B run per run."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+from test_driver import StopAt, sac_run
+from test_scripts import ROOT, TINY, run_script
+
+from aptrl_torchrl import load_source
+from aptrl_torchrl.run import Driver, make_updater
+from aptrl_torchrl.run.run import strict_json
+
+
+def summary_of(folder: Path) -> dict:
+    return json.loads((folder / "summary.json").read_text())  # strict: json.loads has no NaN
+
+
+def test_summary_is_strict_json_with_a_status(tmp_path):
+    assert strict_json({"a": math.nan, "b": [1.0, math.inf], "c": {"d": 2.0}}) == {
+        "a": None,
+        "b": [1.0, None],
+        "c": {"d": 2.0},
+    }
+    run = sac_run(tmp_path, 0)
+    Driver([make_updater([run])], progress_bar=False).train()
+    summary = summary_of(tmp_path)
+    assert summary["status"] == "completed" and summary["reason"] is None
+    text = (tmp_path / "summary.json").read_text()
+    assert "NaN" not in text and "Infinity" not in text
+
+
+class SignalTwice(StopAt):
+    """Two SIGTERMs in a row: the second one stops at the next safe point."""
+
+    def update(self) -> None:
+        if not self.fired and self.runs[0].frames >= self.frames:
+            self.fired = True
+            os.kill(os.getpid(), signal.SIGTERM)
+            os.kill(os.getpid(), signal.SIGTERM)
+
+
+def test_a_second_signal_stops_at_once_without_crashing(tmp_path):
+    runs = [sac_run(tmp_path / f"seed{s}", s, total_frames=1000) for s in (0, 1)]
+    driver = Driver([make_updater(runs)], [SignalTwice(runs, 200)], progress_bar=False)
+    results = driver.train()
+    assert driver.stop_signal == signal.SIGTERM
+    for result in results:
+        summary = summary_of(result.folder)
+        assert summary["status"] == "interrupted" and "twice" in summary["reason"]
+        assert result.interrupted
+        assert summary["frames"] == 200  # the last evaluation; no final one after a second signal
+
+
+def test_a_folder_holds_one_run(tmp_path):
+    Driver([make_updater([sac_run(tmp_path, 0)])], progress_bar=False).train()
+    with pytest.raises(FileExistsError, match="already holds a run"):
+        sac_run(tmp_path, 1)
+
+
+def test_launches_in_the_same_second_get_their_own_folders(tmp_path):
+    """The default run folder names end with a unique id (two launches at once)."""
+    cmd = [sys.executable, str(ROOT / "trainers" / "sac.py"), *TINY, "collector.total_frames=150"]
+    procs = [
+        subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        for _ in range(2)
+    ]
+    for proc in procs:
+        proc.communicate(timeout=300)
+        assert proc.returncode == 0
+    folders = sorted((tmp_path / "runs" / "sac" / "halfcheetah" / "damping" / "source").iterdir())
+    assert len(folders) == 2
+    assert all(summary_of(f)["status"] == "completed" for f in folders)
+
+
+def test_a_nan_loss_fails_the_run_and_keeps_the_last_good_checkpoint(tmp_path):
+    done = run_script(
+        "sac.py",
+        tmp_path,
+        "model.hidden=[200,200,200,200]",
+        "optim.lr=1000",
+        "collector.total_frames=600",
+        check=False,
+    )
+    assert done.returncode != 0
+    assert "error: loss_" in done.stderr and "nan" in done.stderr
+    summary = summary_of(tmp_path)
+    assert summary["status"] == "failed" and "NonFiniteLossError" in summary["reason"]
+    actor, info = load_source(tmp_path / "checkpoint.pt")  # finite, or it would be refused
+    assert info["metadata"]["frames"] < 600
+    assert all(torch.isfinite(v).all() for v in actor.state_dict().values())
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("collector.total_frames=-100", "total_frames must be > 0"),
+        ("eval.episodes=0", "eval episodes must be > 0"),
+        ("seeds=[]", "seeds must be null or a non-empty list"),
+        ("eval.interval=0", "eval interval must be > 0"),
+        ("threads=0", "threads must be >= 1"),
+        ("task=halfcheetah/nothing/T1", "Unknown task"),
+        ("source=/no/such/checkpoint.pt", "no such checkpoint file"),
+        ("loss.advantage=bogus", "advantage must be one of"),
+    ],
+)
+def test_bad_config_is_one_line_and_leaves_no_folder(tmp_path, override, message):
+    folder = tmp_path / "runs" / "bad"
+    done = run_script("apt.py", folder, override, check=False)
+    assert done.returncode != 0
+    last = done.stderr.strip().splitlines()[-1]
+    assert last.startswith("error: ") and message in last, done.stderr[-2000:]
+    assert "Traceback" not in done.stderr
+    assert not folder.exists()
+
+
+def test_a_source_of_another_robot_leaves_no_folder(tmp_path):
+    from helpers import untrained_halfcheetah_checkpoint
+
+    source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "cheetah.pt")
+    folder = tmp_path / "runs" / "ant"
+    done = run_script("apt.py", folder, "task=ant/legs/T1", f"source={source}", check=False)
+    assert "error: " in done.stderr and "[27]" in done.stderr
+    assert not folder.exists()
+
+
+def test_each_seed_has_its_own_wandb_run(tmp_path):
+    done = run_script("sac.py", tmp_path, "seeds=[0,1]", "wandb.mode=offline")
+    assert done.returncode == 0
+    runs = [list((tmp_path / f"seed{s}" / "wandb").glob("offline-run-*")) for s in (0, 1)]
+    assert [len(r) for r in runs] == [1, 1]
+    assert runs[0][0].name != runs[1][0].name
+    assert all(summary_of(tmp_path / f"seed{s}")["status"] == "completed" for s in (0, 1))
