@@ -9,12 +9,13 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
 import torch
 from test_driver import StopAt, sac_run
-from test_scripts import ROOT, TINY, run_script
+from test_scripts import ROOT, TINY, read_metrics, run_script
 
 from aptrl_torchrl import load_source
 from aptrl_torchrl.run import Driver, make_updater
@@ -140,3 +141,46 @@ def test_each_seed_has_its_own_wandb_run(tmp_path):
     assert [len(r) for r in runs] == [1, 1]
     assert runs[0][0].name != runs[1][0].name
     assert all(summary_of(tmp_path / f"seed{s}")["status"] == "completed" for s in (0, 1))
+
+
+def metrics_rows(folder: Path) -> list[dict[str, str]]:
+    return read_metrics(folder) if (folder / "metrics.csv").exists() else []
+
+
+@pytest.mark.parametrize("fast", [False, True])
+def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
+    """SIGKILL after a few evaluations, then `resume=<folder>`: the eval curve equals the
+    uninterrupted run's (bit for bit eager; within float rounding fused), with no row lost or
+    repeated."""
+    options = [*TINY, "collector.total_frames=1500", f"fast={str(fast).lower()}", "seeds=[0,1]"]
+    script = [sys.executable, str(ROOT / "trainers" / "sac.py"), *options]
+    straight, killed = tmp_path / "straight", tmp_path / "killed"
+    subprocess.run(
+        [*script, f"hydra.run.dir={straight}"], cwd=ROOT, check=True, capture_output=True
+    )
+    process = subprocess.Popen(
+        [*script, f"hydra.run.dir={killed}"],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    deadline = time.monotonic() + 240
+    while len(metrics_rows(killed / "seed1")) < 4 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    process.kill()  # SIGKILL: no handler, no final write
+    process.communicate(timeout=60)
+    assert len(metrics_rows(killed / "seed1")) < 11  # it really stopped early
+    done = subprocess.run(
+        [*script[:2], f"resume={killed}"], cwd=ROOT, capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    for seed in (0, 1):
+        a, b = read_metrics(straight / f"seed{seed}"), read_metrics(killed / f"seed{seed}")
+        assert [r["frames"] for r in b] == [r["frames"] for r in a]  # no lost or repeated rows
+        returns_a = [float(r["eval_return"]) for r in a]
+        returns_b = [float(r["eval_return"]) for r in b]
+        if fast:
+            assert returns_b == pytest.approx(returns_a, rel=1e-3, abs=1e-3)
+        else:
+            assert returns_b == returns_a
+        assert summary_of(killed / f"seed{seed}")["status"] == "completed"

@@ -12,6 +12,7 @@ from pathlib import Path
 import hydra
 import torch
 from hydra_settings import (
+    Launch,
     apt_options,
     build_runs,
     sac_settings,
@@ -33,6 +34,8 @@ DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
 def main(cfg: DictConfig) -> None:
     if cfg.tau.mode not in ("live", "off"):
         raise ValueError(f"tau.mode must be live or off, got {cfg.tau.mode!r}.")
+    launch = Launch(cfg)
+    cfg = launch.cfg
     validate(cfg, "apt")
     torch.set_num_threads(cfg.threads)
     source, sac, options = source_path(cfg), sac_settings(cfg), apt_options(cfg)
@@ -41,19 +44,21 @@ def main(cfg: DictConfig) -> None:
     def build_apt(env):
         return build_apt_loss(env, source, sac, **options)
 
-    runs = build_runs(cfg, label, build_apt, tracked=DIAGNOSTICS, source_eval=True)
+    runs = build_runs(cfg, label, build_apt, tracked=DIAGNOSTICS, source_eval=True, launch=launch)
     updaters, hooks = [make_updater(runs, cfg.fast)], []
     if cfg.baseline is not None:
         baseline = Path(hydra.utils.to_absolute_path(cfg.baseline))
         hooks = [RelativeTransferHook.reference(run, baseline, tau_options(cfg)) for run in runs]
     elif cfg.tau.mode == "live":
-        scratch = build_runs(cfg, "sac", lambda env: build_sac_loss(env, sac), siblings_of=runs)
+        scratch = build_runs(
+            cfg, "sac", lambda env: build_sac_loss(env, sac), siblings_of=runs, launch=launch
+        )
         updaters.append(make_updater(scratch, cfg.fast))
         hooks = [
             RelativeTransferHook.sibling(run, sibling, tau_options(cfg))
             for run, sibling in zip(runs, scratch, strict=True)
         ]
-    train(cfg, updaters, hooks, shown=len(runs))
+    train(cfg, updaters, hooks, shown=len(runs), launch=launch)
 
 
 if __name__ == "__main__":

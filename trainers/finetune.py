@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import build_runs, sac_settings, script, source_path, train, validate
+from hydra_settings import Launch, build_runs, sac_settings, script, source_path, train, validate
 from omegaconf import DictConfig
 
 from aptrl_torchrl.run import build_source_sac_loss, make_updater
@@ -12,11 +12,17 @@ from aptrl_torchrl.run import build_source_sac_loss, make_updater
 
 def train_from_source(cfg: DictConfig, algorithm: str) -> None:
     """SAC on `cfg.task` from the source checkpoint; shared with `trainers/zeroshot.py`."""
+    launch = Launch(cfg)
+    cfg = launch.cfg
     validate(cfg, algorithm)
     torch.set_num_threads(cfg.threads)
     source, sac = source_path(cfg), sac_settings(cfg)
-    runs = build_runs(cfg, algorithm, lambda env: build_source_sac_loss(env, source, sac))
-    train(cfg, [make_updater(runs, cfg.fast)])
+
+    def build(env):
+        return build_source_sac_loss(env, source, sac)
+
+    runs = build_runs(cfg, algorithm, build, launch=launch)
+    train(cfg, [make_updater(runs, cfg.fast)], launch=launch)
 
 
 @hydra.main(config_path="config", config_name="finetune", version_base=None)

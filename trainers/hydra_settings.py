@@ -28,6 +28,7 @@ from aptrl_torchrl.run import (
     RunResult,
     RunSettings,
     SACSettings,
+    resume,
 )
 from aptrl_torchrl.run.driver import NonFiniteLossError
 from aptrl_torchrl.run.loggers import make_logger
@@ -224,6 +225,32 @@ def scratch_seeds(cfg: DictConfig, seeds: Sequence[int]) -> list[int]:
     return [int(cfg.tau.scratch_seed) + k for k in range(len(seeds))]
 
 
+class Launch:
+    """Where a script's runs live and what they continue: a fresh launch in Hydra's output
+    folder, or `resume=<folder>`, which continues the runs of that folder exactly (from its
+    `resume.pt`, with its saved config; `collector.total_frames=` may extend the budget)."""
+
+    def __init__(self, cfg: DictConfig) -> None:
+        self.payload = None
+        if not cfg.get("resume"):
+            self.cfg, self.folder = cfg, output_folder()
+            return
+        self.folder = Path(hydra.utils.to_absolute_path(cfg.resume))
+        self.payload = resume.read(self.folder / "resume.pt")
+        saved = OmegaConf.create(self.payload["extra"]["config"])
+        overrides = HydraConfig.get().overrides.task
+        frames = [o for o in overrides if o.startswith("collector.total_frames=")]
+        if frames:
+            saved.collector.total_frames = int(frames[-1].split("=", 1)[1])
+        saved.resume = str(self.folder)
+        _remove_if_unused(output_folder())  # this launch's own (unused) Hydra folder
+        self.cfg = saved
+
+    @property
+    def resuming(self) -> bool:
+        return self.payload is not None
+
+
 def build_runs(
     cfg: DictConfig,
     algorithm: str,
@@ -231,16 +258,19 @@ def build_runs(
     tracked: Sequence[str] = (),
     source_eval: bool = False,
     siblings_of: Sequence[Run] | None = None,
+    launch: Launch | None = None,
 ) -> list[Run]:
     """One `Run` per seed of `cfg` (its `config.yaml`, logger, env and `build_loss(env)`'s loss,
-    initialised under the run's seed), in the Hydra output folder.
+    initialised under the run's seed), in the launch folder (default: Hydra's output folder).
 
     `source_eval`: also evaluate the loss's source actor (APT-RL). `siblings_of`: one scratch
     sibling per run, in `<run>/scratch` with `scratch_seeds`, CSV logs only.
     """
     register_config_tasks(cfg)
+    base = output_folder() if launch is None else launch.folder
+    resuming = launch is not None and launch.resuming
     if siblings_of is None:
-        seeds, folders = seeds_of(cfg), run_folders(cfg, output_folder())
+        seeds, folders = seeds_of(cfg), run_folders(cfg, base)
     else:
         seeds = scratch_seeds(cfg, [run.seed for run in siblings_of])
         folders = [run.folder / "scratch" for run in siblings_of]
@@ -259,18 +289,41 @@ def build_runs(
         torch.manual_seed(seed)
         loss, actor = build_loss(env)
         source = loss.source_actor_network if source_eval else None
-        runs.append(Run(settings, folder, loss, actor, env=env, source_actor=source, logger=logger))
+        runs.append(
+            Run(
+                settings,
+                folder,
+                loss,
+                actor,
+                env=env,
+                source_actor=source,
+                logger=logger,
+                resuming=resuming,
+            )
+        )
     return runs
 
 
 def train(
-    cfg: DictConfig, updaters: Sequence[Updater], hooks: Sequence = (), shown: int | None = None
+    cfg: DictConfig,
+    updaters: Sequence[Updater],
+    hooks: Sequence = (),
+    shown: int | None = None,
+    launch: Launch | None = None,
 ) -> list[RunResult]:
     """The `Driver` over `updaters`; prints the first `shown` runs' folders and summaries.
 
-    An interrupted run exits with 128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
+    With a `launch`, the driver writes `<launch folder>/resume.pt` at every evaluation and, when
+    resuming, starts from it. An interrupted run exits with 128 + the signal's number (130 for
+    SIGINT, 143 for SIGTERM).
     """
-    driver = Driver(updaters, hooks, progress_bar=cfg.progress_bar)
+    kwargs: dict[str, Any] = {}
+    if launch is not None:
+        config = OmegaConf.to_container(cfg, resolve=True)
+        kwargs = {"resume_file": launch.folder / "resume.pt", "resume_extra": {"config": config}}
+    driver = Driver(updaters, hooks, progress_bar=cfg.progress_bar, **kwargs)
+    if launch is not None and launch.resuming:
+        driver.load(launch.payload)
     results = driver.train()
     print_results(results[:shown])
     if driver.stop_signal:

@@ -20,6 +20,7 @@ import signal
 import time
 from collections import defaultdict
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 import torch
@@ -27,6 +28,7 @@ from tensordict import TensorDictBase
 from torchrl.envs import EnvBase, SerialEnv
 from tqdm import tqdm
 
+from . import resume
 from .evaluation import evaluate_policies
 from .run import Run, RunResult
 from .updaters import Updater
@@ -86,7 +88,9 @@ class Driver:
     """Steps the runs of `updaters` together; `relative_transfer` hooks compute tau.
 
     `timings` accumulates seconds spent collecting (`env`: env steps and acting), in the replay
-    buffers (`buffer`), in the updates (`update`) and in evaluations (`eval`).
+    buffers (`buffer`), in the updates (`update`), in evaluations (`eval`) and in writing the
+    resume file (`resume`: at every evaluation when `resume_file` is given, with
+    `resume_extra`, e.g. the launch config).
     """
 
     def __init__(
@@ -94,6 +98,8 @@ class Driver:
         updaters: Sequence[Updater],
         relative_transfer: Sequence[Any] = (),
         progress_bar: bool = True,
+        resume_file: str | Path | None = None,
+        resume_extra: dict[str, Any] | None = None,
     ) -> None:
         self.updaters = list(updaters)
         self.runs: list[Run] = [run for updater in self.updaters for run in updater.runs]
@@ -114,6 +120,8 @@ class Driver:
         self.stop_requested = False
         self.stopping_now = False
         self.stop_signal = 0  # the signal that stopped the last `train` (0: none)
+        self.resume_file = None if resume_file is None else Path(resume_file)
+        self.resume_extra = resume_extra or {}
 
     @staticmethod
     def _check(runs: Sequence[Run]) -> None:
@@ -221,6 +229,14 @@ class Driver:
             run.evaluate(mine["policy"], mine.get("source_policy"))
         for hook in self.relative_transfer:
             hook.update()
+        if self.resume_file is not None:
+            clock = time.perf_counter()
+            resume.save(self, self.resume_file, self.resume_extra)
+            self.timings["resume"] += time.perf_counter() - clock
+
+    def load(self, payload: dict[str, Any]) -> None:
+        """Continue from a resume file's payload (`resume.read`)."""
+        resume.load(self, payload)
 
     # -- a whole training -----------------------------------------------------------------
     def start(self) -> None:
@@ -297,8 +313,9 @@ class Driver:
         return extra
 
     def _close(self) -> None:
-        self.env.close()
-        self.eval_env.close()
+        for env in (self.env, self.eval_env):
+            if not env.is_closed:  # a batched env that never stepped was never started
+                env.close()
 
     def _returns(self) -> str:
         """The runs' last eval returns for the progress bar (APT-RL: also the source's)."""

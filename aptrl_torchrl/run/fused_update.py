@@ -92,6 +92,18 @@ class EnsembleMLP(nn.Module):
         return x
 
     @torch.no_grad()
+    def read_from(self, members: Sequence[Sequence[tuple[Tensor, Tensor]]]) -> None:
+        """Copy torchrl-layout tensors into the ensemble's weights, in place (`write_to`'s
+        inverse)."""
+        start = 0
+        for member in members:
+            count = member[0][0].shape[0]
+            for i, (w, b) in enumerate(member):
+                getattr(self, f"w{i}")[start : start + count].copy_(w.transpose(-1, -2))
+                getattr(self, f"b{i}")[start : start + count].copy_(b.unsqueeze(-2))
+            start += count
+
+    @torch.no_grad()
     def write_to(self, members: Sequence[Sequence[tuple[Tensor, Tensor]]]) -> None:
         """Copy the ensemble's weights back into the torchrl-layout tensors, in place."""
         start = 0
@@ -266,6 +278,29 @@ class FusedUpdate(nn.Module):
                 loss.num_updates.fill_(self.num_updates)
         for k, loss in enumerate(losses):
             loss.log_alpha.data.copy_(self.log_alpha[k])
+
+    @torch.no_grad()
+    def read_back(self) -> None:
+        """Copy every run's weights from its loss into the ensembles (`write_back`'s inverse,
+        e.g. after the losses were restored from a resume file)."""
+        for name in self.networks:
+            getattr(self, name).read_from(self._layers_of(name))
+        for k, loss in enumerate(self.losses):
+            self.log_alpha.data[k].copy_(loss.log_alpha.detach())
+        if self.apt:
+            self.num_updates = int(self.losses[0].num_updates)
+
+    def state_dict_for_resume(self) -> dict:
+        return {
+            "optimizer": self.optimizer.state_dict(),
+            "generators": [g.get_state() for g in self.generators],
+        }
+
+    def load_state_for_resume(self, state: dict) -> None:
+        self.read_back()
+        self.optimizer.load_state_dict(state["optimizer"])
+        for generator, saved in zip(self.generators, state["generators"], strict=True):
+            generator.set_state(saved)
 
     # -- the objective --------------------------------------------------------------------
     def _noise(self, shape: tuple[int, ...]) -> Tensor:

@@ -155,3 +155,9 @@ class REPAINTUpdater:
 
     def sync(self) -> None:
         pass
+
+    def state_dict(self) -> dict:
+        raise NotImplementedError("REPAINT runs cannot be resumed yet.")
+
+    def load_state_dict(self, state: dict) -> None:
+        raise NotImplementedError("REPAINT runs cannot be resumed yet.")

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -32,6 +33,7 @@ from ..models import actor_network_widths
 from ..tasks import make_env
 from .evaluation import Evaluator, on_device
 from .metrics import LossMeans, MetricsTable, summarize
+from .resume import env_state, set_env_state, truncate_table
 from .settings import RunSettings
 
 
@@ -88,6 +90,8 @@ class Run:
         logger: a torchrl logger for loss and eval scalars, or None.
         metadata: extra checkpoint metadata (e.g. ``{"critic": "state_value"}``).
         buffer: the run's buffer (default: a uniform replay buffer of `optim.buffer_size`).
+        resuming: the folder holds this run, to be continued (`load_state_dict`); otherwise a
+            folder that already holds a run is refused.
 
     The training seed seeds the env, the replay buffer's sampling, the warm-up actions and the
     exploration noise (`generator`, `rng`); the eval env uses `settings.eval.seed`.
@@ -106,10 +110,11 @@ class Run:
         logger: Logger | None = None,
         metadata: dict[str, Any] | None = None,
         buffer: TensorDictReplayBuffer | None = None,
+        resuming: bool = False,
     ) -> None:
         self.settings = settings
         self.folder = Path(folder)
-        if (self.folder / "metrics.csv").exists():
+        if (self.folder / "metrics.csv").exists() and not resuming:
             raise FileExistsError(
                 f"{self.folder} already holds a run (metrics.csv): give each run its own folder."
             )
@@ -237,6 +242,51 @@ class Run:
         if self.logger is not None:
             self.logger.close()
         return RunResult(self.folder, rows, summary, status == "interrupted")
+
+    # -- exact resume -------------------------------------------------------------------------
+    def state_dict(self) -> dict[str, Any]:
+        """Everything to continue this run (the updater's own state aside)."""
+        evaluator = self.evaluator
+        return {
+            "counters": {
+                "frames": self.frames,
+                "updates": self.updates,
+                "next_eval": self.next_eval,
+                "next_log": self._next_log,
+            },
+            "loss": self.loss.state_dict(),
+            "buffer": self.buffer.state_dict(),
+            "generators": {
+                "acting": self.generator.get_state(),
+                "buffer": self.buffer._rng.get_state(),
+                "torch": self.rng.state,
+            },
+            "env": env_state(self.env),
+            "evaluation": {
+                "first_row": evaluator.first_row,
+                "last_row": evaluator.last_row,
+                "erosion_warned": evaluator._erosion_warned,
+                "elapsed": time.perf_counter() - evaluator.start,
+            },
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        counters = state["counters"]
+        self.frames, self.updates = counters["frames"], counters["updates"]
+        self.next_eval, self._next_log = counters["next_eval"], counters["next_log"]
+        self.loss.load_state_dict(state["loss"])
+        self.buffer.load_state_dict(state["buffer"])
+        generators = state["generators"]
+        self.generator.set_state(generators["acting"])
+        self.buffer._rng.set_state(generators["buffer"])
+        self.rng.state = generators["torch"]
+        set_env_state(self.env, state["env"])
+        evaluation, evaluator = state["evaluation"], self.evaluator
+        evaluator.first_row, evaluator.last_row = evaluation["first_row"], evaluation["last_row"]
+        evaluator._erosion_warned = evaluation["erosion_warned"]
+        evaluator.start = time.perf_counter() - evaluation["elapsed"]
+        if evaluator.last_row is not None:
+            truncate_table(evaluator.table, evaluator.last_row["frames"])
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

@@ -26,6 +26,7 @@ from ..analysis.relative_transfer import DEFAULT_TAU, TauOptions, relative_trans
 from .driver import Driver
 from .evaluation import Evaluator
 from .metrics import MetricsTable
+from .resume import truncate_table
 from .run import Run
 from .updaters import make_updater
 
@@ -174,6 +175,7 @@ class RelativeTransferHook(TrainerHookBase):
 
     def load_state_dict(self, state_dict: dict[str, Any]) -> None:
         self._done_frames, self.last = state_dict["done_frames"], dict(state_dict["last"])
+        truncate_table(self.table, self._done_frames)  # rows written after the saved state
 
     def register(self, trainer: Trainer, name: str = "relative_transfer") -> None:
         self.logger = self.logger or trainer.logger

@@ -54,6 +54,12 @@ class Updater(Protocol):
     def sync(self) -> None:
         """Write the latest weights into the runs' torchrl modules."""
 
+    def state_dict(self) -> dict:
+        """The updater's own state (optimisers, random streams), for an exact resume."""
+
+    def load_state_dict(self, state: dict) -> None:
+        """Continue from `state`, after the runs' own states were loaded."""
+
 
 def random_actions(runs: Sequence[Run], spec) -> Tensor:
     """Uniform actions in the action box [K, A], each run from its own generator."""
@@ -146,6 +152,13 @@ class EagerUpdater(_OffPolicy):
     def sync(self) -> None:
         pass
 
+    def state_dict(self) -> dict:
+        return {"optimizers": [optimizer.state_dict() for optimizer in self.optimizers]}
+
+    def load_state_dict(self, state: dict) -> None:
+        for optimizer, saved in zip(self.optimizers, state["optimizers"], strict=True):
+            optimizer.load_state_dict(saved)
+
 
 class MinibatchSampler:
     """Uniform minibatches straight from a run's replay-buffer storage, with its own generator.
@@ -227,6 +240,18 @@ class FusedUpdater(_OffPolicy):
 
     def sync(self) -> None:
         self.fused.write_back()
+
+    def state_dict(self) -> dict:
+        return {
+            "fused": self.fused.state_dict_for_resume(),
+            "samplers": [sampler.generator.get_state() for sampler in self.samplers],
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.fused.load_state_for_resume(state["fused"])
+        for sampler, saved in zip(self.samplers, state["samplers"], strict=True):
+            sampler.generator.set_state(saved)
+            sampler._leaves = None  # the restored storage holds new tensors
 
 
 def make_updater(runs: Sequence[Run], fast: bool = True) -> EagerUpdater | FusedUpdater:

@@ -11,6 +11,8 @@ fast: true              # the fused ensemble update (same loss functions as the 
 device: cpu             # cpu | cuda | auto (cuda when available): networks, losses, buffers
 threads: 1              # torch intra-op threads
 progress_bar: true
+resume: null            # a run folder: continue its runs exactly (its resume.pt and config);
+                        # collector.total_frames= may raise the budget
 log_interval: 1000      # frames between loss logs
 
 model:
