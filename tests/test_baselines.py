@@ -112,3 +112,35 @@ def test_repaint_script_trains_with_both_transfer_terms(source, tmp_path):
         assert (scalars / f"{name}.csv").is_file(), name
     kickstart = (scalars / "kickstart_coef.csv").read_text().split()
     assert float(kickstart[-1].split(",")[-1]) == pytest.approx(0.9)  # decayed once
+
+
+def test_repaint_resumes_exactly(source, tmp_path):
+    """A finished REPAINT run extended with `resume=` gives the curve of one run straight to
+    the larger budget (its source collector, optimiser and kickstarting weight included)."""
+    common = [
+        f"task={TASK}",
+        f"source={source}",
+        "model.hidden=[32,32]",
+        "collector.frames_per_batch=256",
+        "ppo.epochs=1",
+        "eval.interval=512",
+        "eval.episodes=1",
+        "eval.max_steps=100",
+        "progress_bar=false",
+        "wandb.mode=disabled",
+    ]
+    script = [sys.executable, str(ROOT / "trainers" / "repaint.py")]
+
+    def run(*options):
+        done = subprocess.run([*script, *options], cwd=ROOT, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr[-3000:]
+
+    run(*common, "collector.total_frames=1536", f"hydra.run.dir={tmp_path / 'straight'}")
+    run(*common, "collector.total_frames=1024", f"hydra.run.dir={tmp_path / 'resumed'}")
+    run(f"resume={tmp_path / 'resumed'}", "collector.total_frames=1536")
+    rows = {}
+    for name in ("straight", "resumed"):
+        with (tmp_path / name / "metrics.csv").open() as f:
+            rows[name] = [(r["frames"], r["eval_return"]) for r in csv.DictReader(f)]
+    assert rows["resumed"] == rows["straight"]
+    assert [int(f) for f, _ in rows["straight"]] == [0, 512, 1024, 1536]

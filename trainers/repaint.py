@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import eval_settings, output_folder, script, source_path, train, validate
+from hydra_settings import Launch, eval_settings, script, source_path, train, validate
 from omegaconf import DictConfig, OmegaConf
 
 from aptrl_torchrl.checkpoint import load_source
@@ -25,9 +25,10 @@ from aptrl_torchrl.tasks import make_env
 @hydra.main(config_path="config", config_name="repaint", version_base=None)
 @script
 def main(cfg: DictConfig) -> None:
+    launch = Launch(cfg)
+    cfg, folder = launch.cfg, launch.folder
     validate(cfg, "repaint")
     torch.set_num_threads(cfg.threads)
-    folder = output_folder()
     folder.mkdir(parents=True, exist_ok=True)
     OmegaConf.save(cfg, folder / "config.yaml", resolve=True)
     config = OmegaConf.to_container(cfg, resolve=True)
@@ -71,13 +72,14 @@ def main(cfg: DictConfig) -> None:
         logger=logger,
         metadata={"critic": "state_value"},
         buffer=minibatch_buffer(frames, ppo.minibatch, cfg.device),
+        resuming=launch.resuming,
     )
     updater = REPAINTUpdater(
         [run],
         [source],
         PPOSettings(ppo.epochs, ppo.gamma, ppo.lmbda, ppo.max_grad_norm),
     )
-    train(cfg, [updater])
+    train(cfg, [updater], launch=launch)
 
 
 if __name__ == "__main__":

@@ -19,15 +19,16 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import torch
-from tensordict import TensorDictBase
-from torchrl.collectors import Collector
+from tensordict import TensorDict, TensorDictBase
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers.samplers import SamplerWithoutReplacement
+from torchrl.envs import EnvBase
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives.value import GAE
 
 from ..device import resolve_device
 from ..tasks import make_env
+from .resume import env_state, set_env_state
 from .run import Run
 
 
@@ -54,6 +55,38 @@ def scalar_keys(tensordict: TensorDictBase) -> list[str]:
     return [key for key, value in tensordict.items() if value.numel() == 1]
 
 
+class SourceCollector:
+    """The source policy's batches S~ in its own copy of the target task (stochastic actions);
+    its state (the env's mid-episode state and current tensordict) resumes exactly."""
+
+    def __init__(self, env: EnvBase, policy: torch.nn.Module, device: torch.device) -> None:
+        self.env, self.policy, self.device = env, policy.to(device), device
+        self._state: TensorDictBase | None = None
+
+    @torch.no_grad()
+    def collect(self, frames: int) -> TensorDictBase:
+        if self._state is None:
+            self._state = self.env.reset()
+        steps = []
+        with set_exploration_type(ExplorationType.RANDOM):
+            for _ in range(frames):
+                action = self.policy(self._state.to(self.device))["action"].cpu()
+                self._state["action"] = action
+                transition, self._state = self.env.step_and_maybe_reset(self._state)
+                steps.append(transition)
+        return torch.stack(steps).to(self.device)
+
+    def state_dict(self) -> dict:
+        current = None if self._state is None else self._state.to_dict()
+        return {"env": env_state(self.env), "state": current}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.env.reset()
+        set_env_state(self.env, state["env"])
+        if state["state"] is not None:
+            self._state = TensorDict(state["state"], batch_size=[])
+
+
 class REPAINTUpdater:
     """REPAINT for `runs` (each a `REPAINTLoss` run whose `buffer` is a `minibatch_buffer`),
     each with the source actor of `sources` collecting in its own copy of the target task."""
@@ -71,17 +104,7 @@ class REPAINTUpdater:
             for run in self.runs
         ]
         self.source_batches = [
-            iter(
-                Collector(
-                    make_env(run.settings.task, seed=run.seed + 1),
-                    source.to(run.device),
-                    frames_per_batch=frames,
-                    total_frames=-1,
-                    policy_device=run.device,
-                    env_device="cpu",
-                    storing_device=run.device,
-                )
-            )
+            SourceCollector(make_env(run.settings.task, seed=run.seed + 1), source, run.device)
             for run, source in zip(self.runs, sources, strict=True)
         ]
         self.instances = [minibatch_buffer(frames, minibatch, run.device) for run in self.runs]
@@ -117,7 +140,7 @@ class REPAINTUpdater:
         loss, advantage = run.loss, self.advantages[k]
         with torch.no_grad(), run.rng.active():
             advantage(batch)
-            source = next(self.source_batches[k])
+            source = self.source_batches[k].collect(batch.shape[0])
             advantage(source)
         run.frames += source.numel()
         run.buffer.empty()
@@ -157,7 +180,16 @@ class REPAINTUpdater:
         pass
 
     def state_dict(self) -> dict:
-        raise NotImplementedError("REPAINT runs cannot be resumed yet.")
+        return {
+            "optimizers": [optimizer.state_dict() for optimizer in self.optimizers],
+            "kickstart_coefs": [run.loss.kickstart_coef for run in self.runs],
+            "sources": [source.state_dict() for source in self.source_batches],
+        }
 
     def load_state_dict(self, state: dict) -> None:
-        raise NotImplementedError("REPAINT runs cannot be resumed yet.")
+        for optimizer, saved in zip(self.optimizers, state["optimizers"], strict=True):
+            optimizer.load_state_dict(saved)
+        for run, coef in zip(self.runs, state["kickstart_coefs"], strict=True):
+            run.loss.kickstart_coef = coef
+        for source, saved in zip(self.source_batches, state["sources"], strict=True):
+            source.load_state_dict(saved)

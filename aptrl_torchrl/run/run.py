@@ -258,7 +258,7 @@ class Run:
             "buffer": self.buffer.state_dict(),
             "generators": {
                 "acting": self.generator.get_state(),
-                "buffer": self.buffer._rng.get_state(),
+                "buffer": None if self.buffer._rng is None else self.buffer._rng.get_state(),
                 "torch": self.rng.state,
             },
             "env": env_state(self.env),
@@ -278,7 +278,8 @@ class Run:
         self.buffer.load_state_dict(state["buffer"])
         generators = state["generators"]
         self.generator.set_state(generators["acting"])
-        self.buffer._rng.set_state(generators["buffer"])
+        if generators["buffer"] is not None:
+            self.buffer._rng.set_state(generators["buffer"])
         self.rng.state = generators["torch"]
         set_env_state(self.env, state["env"])
         evaluation, evaluator = state["evaluation"], self.evaluator

@@ -15,6 +15,7 @@ seed: 0
 device: cpu             # cpu | cuda | auto
 threads: 1
 progress_bar: true
+resume: null            # a run folder: continue it exactly (its resume.pt and config)
 log_interval: 2048
 model:
   hidden: [200, 200, 200, 200]
