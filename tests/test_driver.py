@@ -65,6 +65,8 @@ def test_a_run_next_to_another_equals_the_run_alone(tmp_path, fast):
     assert [r["frames"] for r in paired.rows] == [r["frames"] for r in single.rows]
     assert [r["frames"] for r in paired.rows] == [0, 100, 200, 250]
     assert paired.rows[0]["eval_return"] == single.rows[0]["eval_return"]
+    for folder in (tmp_path / "pair", tmp_path / "pair" / "seed0", tmp_path / "alone"):
+        assert (folder / "curves.png").stat().st_size > 1000  # each run's and the seeds' figure
     # The same run up to float rounding (ensembles of other sizes round some ops differently,
     # and training amplifies it): far closer to the run alone than the other seed is.
     same, other = actor_weights(paired), actor_weights(pair_results[0])

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import signal
 import time
+import warnings
 from collections import defaultdict
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -28,6 +29,7 @@ from tensordict import TensorDictBase
 from torchrl.envs import EnvBase, SerialEnv
 from tqdm import tqdm
 
+from ..analysis.curves import plot_run, plot_seeds
 from . import resume
 from .evaluation import evaluate_policies
 from .run import Run, RunResult
@@ -263,6 +265,7 @@ class Driver:
             for run in self.runs:
                 run.finish(wall, "failed", reason, self._tau_summary(run))
             self._close()
+            self.draw_curves()
             raise
         wall = time.perf_counter() - clock
         if not self.stop_signal:
@@ -303,7 +306,30 @@ class Driver:
                 updater.sync()
         results = [run.finish(wall, status, reason, self._tau_summary(run)) for run in self.runs]
         self._close()
+        self.draw_curves()
         return results
+
+    def draw_curves(self) -> None:
+        """`curves.png` in every run folder (with its tau baseline's curve), and one figure of
+        all seeds in the parent folder of `seed<k>` runs. A plotting error only warns."""
+        baselines = {id(h.run): h.baseline_rows for h in self.relative_transfer if h.run}
+        seeds: dict[Path, list[tuple[int, list]]] = defaultdict(list)
+        try:
+            for run in self.runs:
+                rows = run.rows()
+                if not rows:
+                    continue
+                baseline = baselines.get(id(run))
+                title = f"{run.algorithm} on {run.settings.task}, seed {run.seed}"
+                plot_run(rows, run.folder / "curves.png", title, baseline and baseline())
+                if run.folder.name == f"seed{run.seed}":
+                    seeds[run.folder.parent].append((run.seed, rows))
+            for parent, runs in seeds.items():
+                if len(runs) > 1:
+                    title = f"{self.runs[0].algorithm} on {self.runs[0].settings.task}"
+                    plot_seeds(runs, parent / "curves.png", f"{title}: {len(runs)} seeds")
+        except Exception as error:  # a figure is never worth a run
+            warnings.warn(f"curves.png not drawn: {error}", stacklevel=2)
 
     def _tau_summary(self, run: Run) -> dict[str, float]:
         extra: dict[str, float] = {}

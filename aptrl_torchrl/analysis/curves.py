@@ -1,0 +1,67 @@
+"""`curves.png` of a run (eval return; APT-RL's beta_t and source return; the tau baseline) and
+of the seeds of one launch (each seed and their mean)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+Rows = list[dict[str, float]]
+
+
+def _column(rows: Rows, key: str) -> tuple[list[float], list[float]]:
+    points = [(r["frames"], r[key]) for r in rows if key in r and np.isfinite(r[key])]
+    return [p[0] for p in points], [p[1] for p in points]
+
+
+def plot_run(rows: Rows, path: str | Path, title: str, baseline: Rows | None = None) -> Path:
+    """Eval return over frames (with the source actor's and the baseline's when present) and,
+    for APT-RL, beta_t in a second panel."""
+    has_beta = any("beta" in r for r in rows)
+    fig, axes = plt.subplots(1, 2 if has_beta else 1, figsize=(11 if has_beta else 6, 3.6))
+    ax = axes[0] if has_beta else axes
+    ax.plot(*_column(rows, "eval_return"), marker=".", label="eval return")
+    if any("source_eval_return" in r for r in rows):
+        ax.plot(*_column(rows, "source_eval_return"), marker=".", label="source actor")
+    if baseline:
+        ax.plot(*_column(baseline, "eval_return"), marker=".", ls="--", label="scratch SAC")
+    ax.set_xlabel("frames")
+    ax.set_ylabel("deterministic return")
+    ax.legend()
+    ax.set_title(title)
+    if has_beta:
+        axes[1].plot(*_column(rows, "beta"), marker=".", color="tab:purple")
+        axes[1].set_xlabel("frames")
+        axes[1].set_ylabel("beta_t (mean since the last eval)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return Path(path)
+
+
+def plot_seeds(runs: Sequence[tuple[int, Rows]], path: str | Path, title: str) -> Path:
+    """Every seed's eval return and their mean (on the frames all of them reached)."""
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    curves = []
+    for seed, rows in runs:
+        frames, returns = _column(rows, "eval_return")
+        ax.plot(frames, returns, alpha=0.4, label=f"seed {seed}")
+        curves.append((frames, returns))
+    common = min(len(f) for f, _ in curves)
+    if common:
+        mean = np.mean([r[:common] for _, r in curves], axis=0)
+        ax.plot(curves[0][0][:common], mean, color="k", lw=2, label="mean")
+    ax.set_xlabel("frames")
+    ax.set_ylabel("deterministic return")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return Path(path)
