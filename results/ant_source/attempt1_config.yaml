@@ -1,0 +1,38 @@
+task: ant/legs/source
+seed: 0
+seeds: null
+fast: true
+device: cpu
+threads: 1
+progress_bar: false
+log_interval: 1000
+model:
+  hidden:
+  - 256
+  - 256
+loss:
+  gamma: 0.99
+  target_update_rate: 0.005
+  loss_function: l2
+  alpha_init: 0.2
+  fixed_alpha: false
+optim:
+  lr: 0.0003
+  alpha_lr: 0.0003
+  utd: 1.0
+collector:
+  total_frames: 300000
+  frames_per_batch: 50
+  init_random_frames: 10000
+  learning_starts: null
+buffer:
+  size: 100000
+  batch_size: 256
+eval:
+  interval: 10000
+  episodes: 5
+  seed: 1000
+  max_steps: 1000
+wandb:
+  mode: disabled
+  project: aptrl-torchrl
