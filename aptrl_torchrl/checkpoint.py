@@ -58,6 +58,12 @@ def save_checkpoint(
         "config": config or {},
         "metadata": metadata or {},
     }
+    return save_atomically(payload, path)
+
+
+def save_atomically(payload: dict[str, Any], path: str | Path) -> Path:
+    """`torch.save` to a temporary file, then rename: a partial file never replaces a good one."""
+    path = Path(path)
     tmp = path.with_suffix(path.suffix + ".tmp")
     torch.save(payload, tmp)
     tmp.replace(path)

@@ -23,6 +23,7 @@ import torch
 from tensordict import TensorDict
 from torchrl.envs import EnvBase
 
+from ..checkpoint import save_atomically
 from .metrics import MetricsTable
 
 FORMAT = "aptrl-torchrl/resume-v1"
@@ -87,10 +88,7 @@ def save(driver: Any, path: str | Path, extra: dict[str, Any] | None = None) -> 
         "tau": [hook.state_dict() for hook in driver.relative_transfer],
         "extra": extra or {},
     }
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    torch.save(payload, tmp)
-    tmp.replace(path)
-    return path
+    return save_atomically(payload, path)
 
 
 def read(path: str | Path) -> dict[str, Any]:
