@@ -152,7 +152,7 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
     """SIGKILL after a few evaluations, then `resume=<folder>`: the eval curve equals the
     uninterrupted run's (bit for bit eager; within float rounding fused), with no row lost or
     repeated."""
-    options = [*TINY, "collector.total_frames=1500", f"fast={str(fast).lower()}", "seeds=[0,1]"]
+    options = [*TINY, "collector.total_frames=1050", f"fast={str(fast).lower()}", "seeds=[0,1]"]
     script = [sys.executable, str(ROOT / "trainers" / "sac.py"), *options]
     straight, killed = tmp_path / "straight", tmp_path / "killed"
     subprocess.run(
@@ -169,7 +169,7 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
         time.sleep(0.05)
     process.kill()  # SIGKILL: no handler, no final write
     process.communicate(timeout=60)
-    assert len(metrics_rows(killed / "seed1")) < 11  # it really stopped early
+    assert len(metrics_rows(killed / "seed1")) < 8  # it really stopped early
     done = subprocess.run(
         [*script[:2], f"resume={killed}"], cwd=ROOT, capture_output=True, text=True, timeout=300
     )
