@@ -144,3 +144,27 @@ def test_repaint_resumes_exactly(source, tmp_path):
             rows[name] = [(r["frames"], r["eval_return"]) for r in csv.DictReader(f)]
     assert rows["resumed"] == rows["straight"]
     assert [int(f) for f, _ in rows["straight"]] == [0, 512, 1024, 1536]
+
+
+def test_evaluate_script_prints_the_runs_eval_returns(source, tmp_path):
+    """`evaluate.py` gives the returns `evaluate_policy` gives, on any task, writing nothing."""
+    from aptrl_torchrl.run.evaluation import evaluate_policy
+
+    cmd = [
+        sys.executable,
+        str(ROOT / "trainers" / "evaluate.py"),
+        f"checkpoint={source}",
+        f"task={TASK}",
+        "episodes=2",
+        "max_steps=50",
+    ]
+    done = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    actor, _ = load_source(source, make_env(TASK))
+    expected = evaluate_policy(make_env(TASK), actor, 2, 1000, 50)
+    assert "per episode: " + ", ".join(f"{r:.1f}" for r in expected) in done.stdout
+    assert list(tmp_path.iterdir()) == []
+    missing = subprocess.run(
+        [*cmd[:2], "checkpoint=nope.pt"], cwd=tmp_path, capture_output=True, text=True
+    )
+    assert missing.returncode != 0 and "error: No checkpoint at" in missing.stderr
