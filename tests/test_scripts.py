@@ -173,3 +173,21 @@ def test_sigterm_keeps_the_checkpoint_and_summary(tmp_path):
 
 def read_metrics_or_empty(run_dir: Path) -> list[dict[str, str]]:
     return read_metrics(run_dir) if (run_dir / "metrics.csv").exists() else []
+
+
+@pytest.mark.parametrize("name", ["apt", "sac", "repaint", "evaluate"])
+def test_help_explains_every_option_and_lists_the_tasks(name):
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "trainers" / f"{name}.py"), "--help"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "halfcheetah/damping/T1" in done.stdout and "tasks=hopper_mass" in done.stdout
+    if name == "apt":
+        assert "loss.beta = advantage    # " in done.stdout
+        assert "collector.frames_per_batch = 50    # the paper's 50" in done.stdout  # shared file
+    if name == "evaluate":
+        assert "episodes = 10    # deterministic episodes" in done.stdout

@@ -15,6 +15,7 @@ from hydra_settings import (
     Launch,
     apt_options,
     build_runs,
+    exit_on_help,
     sac_settings,
     script,
     source_path,
@@ -62,4 +63,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    exit_on_help("apt", __doc__)
     main()

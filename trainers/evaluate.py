@@ -13,7 +13,7 @@ from pathlib import Path
 
 import hydra
 import torch
-from hydra_settings import register_config_tasks, script
+from hydra_settings import exit_on_help, register_config_tasks, script
 from omegaconf import DictConfig
 
 from aptrl_torchrl import load_source, make_env
@@ -42,4 +42,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    exit_on_help("evaluate", __doc__)
     main()

@@ -4,7 +4,16 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import Launch, build_runs, sac_settings, script, source_path, train, validate
+from hydra_settings import (
+    Launch,
+    build_runs,
+    exit_on_help,
+    sac_settings,
+    script,
+    source_path,
+    train,
+    validate,
+)
 from omegaconf import DictConfig
 
 from aptrl_torchrl.run import build_source_sac_loss, make_updater
@@ -32,4 +41,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    exit_on_help("finetune", __doc__)
     main()

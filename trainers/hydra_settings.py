@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import functools
 import shutil
+import sys
 import uuid
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -34,7 +35,7 @@ from aptrl_torchrl.run.driver import NonFiniteLossError
 from aptrl_torchrl.run.loggers import make_logger
 from aptrl_torchrl.run.metrics import format_summary
 from aptrl_torchrl.run.updaters import Updater
-from aptrl_torchrl.tasks import get_task, make_env, register_tasks
+from aptrl_torchrl.tasks import get_task, list_tasks, make_env, register_tasks
 
 # `${run_id:}` in the run folders' names: unique per launch (several in one second included)
 OmegaConf.register_new_resolver("run_id", lambda: uuid.uuid4().hex[:8], use_cache=True)
@@ -122,6 +123,54 @@ def _remove_if_unused(folder: Path) -> None:
         if parent == cwd or cwd not in parent.parents or any(parent.iterdir()):
             break
         parent.rmdir()
+
+
+CONFIG_DIR = Path(__file__).resolve().parent / "config"
+
+
+def _documented_keys(path: Path) -> list[str]:
+    """`key = default  # comment` lines of a config file, keys dotted by their sections."""
+    lines, sections = [], []
+    for raw in path.read_text().splitlines():
+        text = raw.split("#", 1)
+        body, comment = text[0].rstrip(), text[1].strip() if len(text) > 1 else ""
+        if not body.strip() and comment and lines and raw.startswith("   "):
+            lines[-1] += " " + comment  # a comment continued on the next line
+            continue
+        if not body.strip() or body.lstrip().startswith("-"):
+            continue
+        indent = (len(body) - len(body.lstrip())) // 2
+        key, _, value = body.strip().partition(":")
+        sections = sections[:indent]
+        if not value.strip():  # a section
+            sections.append(key)
+            continue
+        name = ".".join([*sections, key])
+        if name.startswith("hydra"):
+            continue
+        lines.append(f"  {name} = {value.strip()}" + (f"    # {comment}" if comment else ""))
+    return lines
+
+
+def exit_on_help(config_name: str, description: str) -> None:
+    """`--help`: the script's description, every option with its default and comment (from
+    the config files, the shared ones first), and the valid task names; then exit."""
+    if not {"--help", "-h"} & set(sys.argv[1:]):
+        return
+    config = CONFIG_DIR / f"{config_name}.yaml"
+    files = [config]
+    if "- off_policy" in config.read_text():
+        files.insert(0, CONFIG_DIR / "off_policy.yaml")
+    print(description.strip(), "\n\nOptions (key=value; defaults shown):")
+    for path in files:
+        print(f"from {path.relative_to(CONFIG_DIR.parent)}:")
+        print("\n".join(_documented_keys(path)))
+    print(
+        "\npreset=authors | authors_loss; tasks="
+        + " | ".join(p.stem for p in sorted((CONFIG_DIR / "tasks").glob("*.yaml")))
+    )
+    print("\nTasks: " + ", ".join(list_tasks()) + ", or any gymnasium env id.")
+    raise SystemExit(0)
 
 
 def register_config_tasks(cfg: DictConfig) -> None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import Launch, eval_settings, script, source_path, train, validate
+from hydra_settings import Launch, eval_settings, exit_on_help, script, source_path, train, validate
 from omegaconf import DictConfig, OmegaConf
 
 from aptrl_torchrl.checkpoint import load_source
@@ -83,4 +83,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    exit_on_help("repaint", __doc__)
     main()

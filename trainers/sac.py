@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import Launch, build_runs, sac_settings, script, train, validate
+from hydra_settings import Launch, build_runs, exit_on_help, sac_settings, script, train, validate
 from omegaconf import DictConfig
 
 from aptrl_torchrl.run import build_sac_loss, make_updater
@@ -23,4 +23,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    exit_on_help("sac", __doc__)
     main()

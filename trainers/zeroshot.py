@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import hydra
 from finetune import train_from_source
-from hydra_settings import script
+from hydra_settings import exit_on_help, script
 from omegaconf import DictConfig
 
 
@@ -20,4 +20,5 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    exit_on_help("zeroshot", __doc__)
     main()
