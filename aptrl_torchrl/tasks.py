@@ -38,7 +38,15 @@ from typing import Any
 import gymnasium as gym
 import mujoco
 import yaml
-from torchrl.envs import Compose, DoubleToFloat, GymEnv, RewardSum, Transform, TransformedEnv
+from torchrl.envs import (
+    Compose,
+    DoubleToFloat,
+    GymEnv,
+    InitTracker,
+    RewardSum,
+    Transform,
+    TransformedEnv,
+)
 
 from .transforms import (
     BodyGeometry,
@@ -296,7 +304,8 @@ def get_task(task: str) -> TaskSpec:
 def make_env(
     task: str, seed: int | None = None, device: str = "cpu", geometry: str = "carry"
 ) -> TransformedEnv:
-    """The named task as a TorchRL env with float32 observations and `episode_reward`.
+    """The named task as a TorchRL env with float32 observations, `episode_reward` and
+    `is_init`.
 
     `geometry` picks the reading of the Humanoid length rows: ``"carry"`` (child bodies move
     with a capsule's end) or ``"literal"`` (the capsule alone).
@@ -308,7 +317,9 @@ def make_env(
     if spec.reward_terms:
         read_reward_terms(base, list(spec.reward_terms))
     to_float = DoubleToFloat(in_keys=["observation", *(f"reward_{t}" for t in spec.reward_terms)])
-    env = TransformedEnv(base, Compose(*spec.transforms(geometry), to_float, RewardSum()))
+    # InitTracker: torchrl's collectors expect `is_init` (and warn without it)
+    transforms = [*spec.transforms(geometry), to_float, RewardSum(), InitTracker()]
+    env = TransformedEnv(base, Compose(*transforms))
     for transform in env.transform:
         if isinstance(transform, MujocoModelTransform):
             transform.check(transform.mujoco_env)  # bad names fail here, not at the first reset

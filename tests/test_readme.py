@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import warnings
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -14,8 +15,13 @@ def test_readme_loop_runs(monkeypatch, capsys):
     code = code.replace("total_frames=20_000", "total_frames=150")
     code = code.replace("init_random_frames=5_000", "init_random_frames=100")
     monkeypatch.chdir(ROOT)
-    exec(compile(code, "README.md", "exec"), {})
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        exec(compile(code, "README.md", "exec"), {})
     assert "beta=" in capsys.readouterr().out
+    loud = [w for w in caught if issubclass(w.category, FutureWarning)]  # shown by default
+    loud += [w for w in caught if "aptrl_torchrl" in str(w.filename)]
+    assert not loud, [str(w.message)[:200] for w in loud]
 
 
 def test_readme_driver_example_runs(tmp_path, monkeypatch):
