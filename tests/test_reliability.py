@@ -184,3 +184,12 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
         else:
             assert returns_b == returns_a
         assert summary_of(killed / f"seed{seed}")["status"] == "completed"
+
+
+def test_logger_choice(tmp_path):
+    done = run_script("sac.py", tmp_path / "csv", "logger=csv", "wandb.mode=offline")
+    assert done.returncode == 0
+    assert (tmp_path / "csv" / "logs" / "scalars").is_dir()
+    assert not (tmp_path / "csv" / "wandb").exists()
+    bad = run_script("sac.py", tmp_path / "bad", "logger=mlflow", check=False)
+    assert "error: logger must be one of" in bad.stderr and not (tmp_path / "bad").exists()

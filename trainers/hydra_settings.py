@@ -32,7 +32,7 @@ from aptrl_torchrl.run import (
     resume,
 )
 from aptrl_torchrl.run.driver import NonFiniteLossError
-from aptrl_torchrl.run.loggers import make_logger
+from aptrl_torchrl.run.loggers import BACKENDS, make_logger
 from aptrl_torchrl.run.metrics import format_summary
 from aptrl_torchrl.run.updaters import Updater
 from aptrl_torchrl.tasks import get_task, list_tasks, make_env, register_tasks
@@ -67,6 +67,8 @@ def validate(cfg: DictConfig, algorithm: str = "sac") -> None:
         raise ConfigError(f"seeds must be null or a non-empty list of distinct ints, got {seeds}.")
     if int(cfg.threads) < 1:
         raise ConfigError(f"threads must be >= 1, got {cfg.threads}.")
+    if cfg.get("logger", "wandb") not in BACKENDS:
+        raise ConfigError(f"logger must be one of {BACKENDS}, got {cfg.logger!r}.")
     register_config_tasks(cfg)
     get_task(cfg.task)
     eval_settings(cfg)
@@ -333,7 +335,7 @@ def build_runs(
         mode = cfg.wandb.mode if siblings_of is None else "disabled"
         name = f"{algorithm}-{cfg.task}-s{seed}"
         group = f"{algorithm}-{cfg.task}-{output_folder().name}" if len(seeds) > 1 else None
-        logger = make_logger(folder, name, config, mode, cfg.wandb.project, group)
+        logger = make_logger(folder, name, config, mode, cfg.wandb.project, group, cfg.logger)
         env = make_env(cfg.task, seed=seed)
         torch.manual_seed(seed)
         loss, actor = build_loss(env)

@@ -59,8 +59,9 @@ def main(cfg: DictConfig) -> None:
         normalize_advantage=True,
         **cfg.repaint,
     )
+    name = f"repaint-{cfg.task}-s{cfg.seed}"
     logger = make_logger(
-        folder, f"repaint-{cfg.task}-s{cfg.seed}", config, cfg.wandb.mode, cfg.wandb.project
+        folder, name, config, cfg.wandb.mode, cfg.wandb.project, backend=cfg.logger
     )
     run = Run(
         settings,

@@ -1,12 +1,14 @@
-"""Loggers for training runs: torchrl's `CSVLogger` always, torchrl's `WandbLogger` on request."""
+"""Loggers for training runs: torchrl's `CSVLogger` always, and its `WandbLogger` or
+`TensorboardLogger` on request."""
 
 from __future__ import annotations
 
+import importlib.util
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from torchrl.record.loggers import CSVLogger, Logger, WandbLogger
+from torchrl.record.loggers import CSVLogger, Logger, TensorboardLogger, WandbLogger
 
 
 class FanOutLogger(Logger):
@@ -45,6 +47,9 @@ class FanOutLogger(Logger):
         return f"FanOutLogger({self.loggers})"
 
 
+BACKENDS = ("wandb", "tensorboard", "csv")
+
+
 def make_logger(
     run_dir: Path,
     exp_name: str,
@@ -52,16 +57,21 @@ def make_logger(
     wandb_mode: str = "offline",
     wandb_project: str = "aptrl-torchrl",
     wandb_group: str | None = None,
+    backend: str = "wandb",
 ) -> FanOutLogger:
-    """CSV logs under `run_dir/logs`; W&B in `wandb_mode` ("offline", "online" or "disabled").
+    """CSV logs under `run_dir/logs` always, plus the `backend`'s torchrl logger: ``wandb``
+    (in `wandb_mode`: "offline", "online" or "disabled"), ``tensorboard`` (under
+    `run_dir/tensorboard`) or ``csv`` (nothing more).
 
     Every call opens a W&B run of its own (several runs in one process never share one), in
     `wandb_group` when given (e.g. the seeds of one `seeds=[...]` launch).
     """
+    if backend not in BACKENDS:
+        raise ValueError(f"logger must be one of {BACKENDS}, got {backend!r}.")
     if wandb_mode not in ("offline", "online", "disabled"):
         raise ValueError(f"wandb_mode must be offline, online or disabled, got {wandb_mode!r}.")
     loggers: list[Logger] = [CSVLogger(exp_name="logs", log_dir=str(run_dir))]
-    if wandb_mode != "disabled":
+    if backend == "wandb" and wandb_mode != "disabled":
         loggers.append(
             WandbLogger(
                 exp_name=exp_name,
@@ -74,6 +84,12 @@ def make_logger(
                 reinit="create_new",
             )
         )
+    if backend == "tensorboard":
+        if importlib.util.find_spec("tensorboard") is None:
+            raise ValueError(
+                "logger=tensorboard needs the tensorboard package: pip install tensorboard"
+            )
+        loggers.append(TensorboardLogger(exp_name="tensorboard", log_dir=str(run_dir)))
     logger = FanOutLogger(loggers)
     logger.log_hparams(config)
     return logger

@@ -41,6 +41,7 @@ eval:
   episodes: 5
   seed: 1000            # episode i of every evaluation uses seed + i
   max_steps: 1000       # episode length cap of evaluation rollouts
+logger: wandb           # wandb | tensorboard | csv (CSV logs are always written)
 wandb:
   mode: offline         # offline | online | disabled
   project: aptrl-torchrl

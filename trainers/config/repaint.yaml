@@ -43,6 +43,7 @@ eval:
   episodes: 5
   seed: 1000
   max_steps: 1000
+logger: wandb           # wandb | tensorboard | csv (CSV logs are always written)
 wandb:
   mode: offline
   project: aptrl-torchrl
