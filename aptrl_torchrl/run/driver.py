@@ -112,10 +112,11 @@ class Driver:
         self.total_frames, self.frames_per_batch = collect.total_frames, collect.frames_per_batch
         self.env = batched([run.env for run in self.runs])
         # every run's policy, then every source, each in its own eval env: one batched rollout
+        with_source = [run for run in self.runs if run.source_actor is not None]
         self.evaluated = [(run, "policy") for run in self.runs]
-        self.evaluated += [(run, "source_policy") for run in self.runs if run.source_actor]
+        self.evaluated += [(run, "source_policy") for run in with_source]
         self.eval_envs = [run.eval_env for run in self.runs]
-        self.eval_envs += [run.source_eval_env for run in self.runs if run.source_actor]
+        self.eval_envs += [run.source_eval_env for run in with_source]
         self.eval_env = batched(self.eval_envs)
         self._state: TensorDictBase | None = None
         self.timings: dict[str, float] = defaultdict(float)
