@@ -153,3 +153,14 @@ def test_device_setting_is_checked_and_auto_falls_back_to_the_cpu(tmp_path):
     (result,) = Driver([make_updater([run])], progress_bar=False).train()
     assert run.device == resolve_device("auto")
     assert result.summary["frames"] == 150
+
+
+def test_a_given_buffer_is_kept_even_while_empty(tmp_path):
+    """An empty buffer has len() 0: the run must still use it, not its default one."""
+    from aptrl_torchrl.run.repaint_updater import minibatch_buffer
+
+    env = make_env(TASK, seed=0)
+    loss, actor = build_sac_loss(env, SAC)
+    buffer = minibatch_buffer(100, 10)
+    run = Run(settings(0), tmp_path, loss, actor, env=env, buffer=buffer)
+    assert run.buffer is buffer

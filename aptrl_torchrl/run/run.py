@@ -135,10 +135,14 @@ class Run:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
         self.logger = logger
         self.metadata = metadata or {}
-        self.buffer = buffer or TensorDictReplayBuffer(
-            storage=LazyTensorStorage(settings.optim.buffer_size, device=self.device),
-            batch_size=settings.optim.batch_size,
-            generator=torch.Generator().manual_seed(settings.seed),
+        self.buffer = (
+            buffer
+            if buffer is not None
+            else TensorDictReplayBuffer(
+                storage=LazyTensorStorage(settings.optim.buffer_size, device=self.device),
+                batch_size=settings.optim.batch_size,
+                generator=torch.Generator().manual_seed(settings.seed),
+            )
         )
         self.generator = torch.Generator().manual_seed(settings.seed)
         self.rng = RunRNG(settings.seed)
