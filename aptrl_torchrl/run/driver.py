@@ -105,6 +105,11 @@ class Driver:
     ) -> None:
         self.updaters = list(updaters)
         self.runs: list[Run] = [run for updater in self.updaters for run in updater.runs]
+        self._rows: list[tuple[Updater, slice]] = []  # each updater's runs in the batched env
+        start = 0
+        for updater in self.updaters:
+            self._rows.append((updater, slice(start, start + len(updater.runs))))
+            start += len(updater.runs)
         self._check(self.runs)
         self.relative_transfer = list(relative_transfer)
         self.progress_bar = progress_bar
@@ -166,11 +171,7 @@ class Driver:
     def _act(self, tensordict: TensorDictBase) -> TensorDictBase:
         if len(self.updaters) == 1:
             return self.updaters[0].act(tensordict)
-        actions, start = [], 0
-        for updater in self.updaters:
-            count = len(updater.runs)
-            actions.append(updater.act(tensordict[start : start + count])["action"])
-            start += count
+        actions = [updater.act(tensordict[rows])["action"] for updater, rows in self._rows]
         tensordict["action"] = torch.cat(actions)
         return tensordict
 
@@ -191,11 +192,8 @@ class Driver:
         batch = self.collect(self.frames_per_batch)
         now = time.perf_counter()
         self.timings["env"], clock = self.timings["env"] + now - clock, now
-        start = 0
-        for updater in self.updaters:
-            count = len(updater.runs)
-            updater.observe(batch[start : start + count])
-            start += count
+        for updater, rows in self._rows:
+            updater.observe(batch[rows])
         for run in self.runs:
             run.frames += self.frames_per_batch
         now = time.perf_counter()
