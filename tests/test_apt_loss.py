@@ -93,6 +93,14 @@ def test_beta_against_known_critic(mode_actions, form, reduction):
     torch.testing.assert_close(out["beta"], beta.mean())
     torch.testing.assert_close(out["advantage_source"], adv_source.mean())
     torch.testing.assert_close(out["advantage_target"], adv_target.mean(), atol=1e-6, rtol=0)
+    torch.testing.assert_close(out["q_gap"], (q_mu - q_pi).mean())
+    log_prob_gap = (a_mu - a_pi).sum(-1).mean()  # log p(a|s) = sum(a) in this fixture
+    torch.testing.assert_close(out["log_prob_gap"], log_prob_gap)
+    if form == "soft":  # the parts add up to the gap that sets beta
+        torch.testing.assert_close(
+            out["advantage_source"] - out["advantage_target"],
+            out["q_gap"] - ALPHA * out["log_prob_gap"],
+        )
     cross_entropy = out["cross_entropy"]
     if reduction == "batch":
         torch.testing.assert_close(out["loss_transfer"], beta[0] * cross_entropy)

@@ -19,7 +19,15 @@ from aptrl_torchrl.run.fused_update import FusedUpdate, action_box
 
 TOL = 1e-5
 LOSS_KEYS = ("loss_actor", "loss_qvalue", "loss_alpha")
-APT_KEYS = ("loss_transfer", "beta", "advantage_source", "advantage_target", "cross_entropy")
+APT_KEYS = (
+    "loss_transfer",
+    "beta",
+    "advantage_source",
+    "advantage_target",
+    "q_gap",
+    "log_prob_gap",
+    "cross_entropy",
+)
 
 
 @contextlib.contextmanager

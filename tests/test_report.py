@@ -35,17 +35,21 @@ FRAMES = [0, 1000, 2000, 3000]
 DAMPING = [f"halfcheetah/damping/T{k}" for k in (1, 2, 4)]
 
 
-def write_run(folder: Path, returns, beta=None, source=None, task="halfcheetah/damping/T1"):
+def write_run(
+    folder: Path, returns, beta=None, source=None, task="halfcheetah/damping/T1", extra=None
+):
+    """A run's files; `extra`: more metrics columns, {name: a value per eval}."""
     folder.mkdir(parents=True)
+    extra = extra or {}
     fields = ["frames", "updates", "eval_return"]
     fields += (["beta"] if beta is not None else []) + (["source_eval_return"] if source else [])
     with (folder / "metrics.csv").open("w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(fields)
+        writer.writerow(fields + list(extra))
         for i, value in enumerate(returns):
             row = [FRAMES[i], max(0, FRAMES[i] - 1000), value]
             row += ([beta[i]] if beta is not None else []) + ([source[i]] if source else [])
-            writer.writerow(row)
+            writer.writerow(row + [values[i] for values in extra.values()])
     (folder / "summary.json").write_text(json.dumps({"status": "completed", "wall_time_s": 1.0}))
     (folder / "config.yaml").write_text(f"task: {task}\ncollector:\n  total_frames: 3000\n")
 
@@ -152,4 +156,21 @@ def test_a_report_without_default_cells_still_has_its_figures(tmp_path):
     report = write_report(folder).read_text()
     assert "| apt_variant |" in report
     for name in ("learning_curves.png", "beta.png", "source_return.png"):
+        assert (folder / name).stat().st_size > 1000
+
+
+def test_the_parts_of_the_advantage_gap_are_drawn_when_logged(tmp_path):
+    """entropy_gap = alpha * log_prob_gap per eval; their figures only where runs log them."""
+    from aptrl_torchrl.analysis.report import write_report
+
+    folder = make_results(tmp_path / "toy", {DAMPING[0]: 300})
+    assert not (write_report(folder).parent / "q_gap.png").exists()
+    parts = {"q_gap": [1.0, -2.0, 0.5, 0.0], "alpha": [0.2, 0.1, 0.1, 0.05]}
+    parts["log_prob_gap"] = [4.0, 6.0, -2.0, 10.0]
+    write_run(folder / DAMPING[0] / "apt_logged" / "seed0", [0, 1, 2, 3], extra=parts)
+    results = ExperimentResults.load(folder)
+    frames, entropy_gap = results.curve_matrix(DAMPING[0], "apt_logged", "entropy_gap")
+    np.testing.assert_allclose(entropy_gap[0], [0.8, 0.6, -0.2, 0.5])
+    write_report(folder)
+    for name in ("q_gap.png", "entropy_gap.png"):
         assert (folder / name).stat().st_size > 1000

@@ -32,7 +32,17 @@ from omegaconf import DictConfig
 
 from aptrl_torchrl.run import RelativeTransferHook, build_apt_loss, build_sac_loss, make_updater
 
-DIAGNOSTICS = ("beta", "advantage_source", "advantage_target", "cross_entropy")
+# logged at every evaluation; A_S - A_T = q_gap - alpha * log_prob_gap (soft form, `eq:adv`)
+DIAGNOSTICS = (
+    "beta",
+    "advantage_source",
+    "advantage_target",
+    "q_gap",
+    "log_prob_gap",
+    "alpha",
+    "entropy",
+    "cross_entropy",
+)
 
 
 @hydra.main(config_path="config", config_name="apt", version_base=None)

@@ -18,7 +18,8 @@ from aptrl_torchrl.analysis.measures import Curve, area_under_curve
 @dataclass
 class ExperimentResults:
     root: Path
-    curves: pd.DataFrame  # task, algorithm, seed, frames, eval_return, [source_eval_return, beta]
+    curves: pd.DataFrame  # task, algorithm, seed, frames, eval_return, [source_eval_return,
+    # beta, q_gap, entropy_gap = alpha * log_prob_gap, ...: the tracked diagnostics]
     runs: pd.DataFrame  # task, algorithm, seed, frames, final, auc, wall_time_s, status,
     # config_task (the registered task name the run trained on)
 
@@ -33,6 +34,8 @@ class ExperimentResults:
             table = pd.read_csv(metrics)
             if table.empty:
                 continue
+            if {"alpha", "log_prob_gap"} <= set(table.columns):  # A_S - A_T's entropy part
+                table["entropy_gap"] = table["alpha"] * table["log_prob_gap"]
             table.insert(0, "seed", seed)
             table.insert(0, "algorithm", algorithm)
             table.insert(0, "task", task)
@@ -86,6 +89,8 @@ class ExperimentResults:
         self, task: str, algorithm: str, column: str = "eval_return"
     ) -> tuple[np.ndarray, np.ndarray]:
         """(frames, (runs, points)) of `column` on the frames every run of the cell has."""
+        if column not in self.curves:
+            return np.empty(0), np.empty((0, 0))
         cell = self.curves[(self.curves["task"] == task) & (self.curves["algorithm"] == algorithm)]
         pivot = cell.pivot_table(index="seed", columns="frames", values=column).dropna(axis=1)
         return pivot.columns.to_numpy(dtype=float), pivot.to_numpy(dtype=float)

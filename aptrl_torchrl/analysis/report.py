@@ -291,6 +291,28 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
                 title=f"APT-RL's beta_t ({band})",
             ),
         ),
+        *(
+            (
+                f"{column}.png",
+                curves_figure(
+                    results,
+                    main,
+                    apt_variants,
+                    folder / f"{column}.png",
+                    column=column,
+                    ylabel=ylabel,
+                    title=f"{title} ({band})",
+                ),
+            )
+            for column, ylabel, title in (
+                ("q_gap", "Q(s, a_mu) - Q(s, a_pi)", "A_S - A_T's critic part"),
+                (
+                    "entropy_gap",
+                    "alpha [log mu(a_mu|s) - log pi(a_pi|s)]",
+                    "A_S - A_T's entropy part (soft form: gap = critic part - this)",
+                ),
+            )
+        ),
         (
             "source_return.png",
             curves_figure(

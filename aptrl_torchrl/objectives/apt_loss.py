@@ -128,8 +128,9 @@ class APTLoss(SACLoss):
     The forward returns ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
     ``entropy`` (SAC's), ``loss_transfer`` (beta * J2), ``loss_source_actor`` (J1(psi), when
     ``sync_source``), ``loss_source_qvalue`` (the source's own critic) and the detached
-    diagnostics ``beta``, ``advantage_source``, ``advantage_target`` and ``cross_entropy``
-    (J2). Random draws, in order: the bootstrap action of pi, a_pi, a_mu, the bootstrap
+    diagnostics ``beta``, ``advantage_source``, ``advantage_target``, ``q_gap`` and
+    ``log_prob_gap`` (`functional.advantage_parts`, on the actor loss's draws) and
+    ``cross_entropy`` (J2). Random draws, in order: the bootstrap action of pi, a_pi, a_mu, the bootstrap
     action of mu (own critic), then a_pi' and a_mu' (``beta_grad``).
     """
 
@@ -233,7 +234,7 @@ class APTLoss(SACLoss):
             if self.own_source_critic:
                 keys.append("loss_source_qvalue")
             keys += ["alpha", "entropy", "beta", "advantage_source", "advantage_target"]
-            self._out_keys = keys + ["cross_entropy"]
+            self._out_keys = keys + ["q_gap", "log_prob_gap", "cross_entropy"]
         return self._out_keys
 
     @out_keys.setter
@@ -396,6 +397,7 @@ class APTLoss(SACLoss):
             pi.half_range,
         )
         out["loss_transfer"] = (beta * cross_entropy).mean()
+        q_gap, log_prob_gap = F.advantage_parts(q_pi, pi.log_prob, q_mu, mu.log_prob)
         if torch.is_grad_enabled():
             self.num_updates += 1
         out.update(
@@ -404,6 +406,8 @@ class APTLoss(SACLoss):
             beta=beta.detach().mean(),
             advantage_source=advantage_source.detach().mean(),
             advantage_target=advantage_target.detach().mean(),
+            q_gap=q_gap.mean(),
+            log_prob_gap=log_prob_gap.mean(),
             cross_entropy=cross_entropy.detach().mean(),
         )
         return TensorDict(out, batch_size=[])

@@ -147,6 +147,15 @@ def advantages(
     raise ValueError(f"advantage must be one of {ADVANTAGE_FORMS}, got {form!r}.")
 
 
+def advantage_parts(
+    q_pi: Tensor, log_pi: Tensor, q_mu: Tensor, log_mu: Tensor
+) -> tuple[Tensor, Tensor]:
+    """The parts of the soft gap (eq. `eq:adv`), A_S - A_T = q_gap - alpha * log_prob_gap, per
+    sample and detached: q_gap = Q(s, a_mu) - Q(s, a_pi), log_prob_gap = log mu(a_mu|s) -
+    log pi(a_pi|s). A diagnostic: which of the critic and the entropy terms moves beta_t."""
+    return (q_mu - q_pi).detach(), (log_mu - log_pi).detach()
+
+
 def transfer_weight(gap: Tensor, reduction: str, log_beta_max: float) -> Tensor:
     """beta_t = exp(A_S - A_T) (eq. `eq:adv`) per sample, from the gap [..., B].
 

@@ -444,11 +444,14 @@ class FusedUpdate(nn.Module):
             self.centre,
             self.half_range,
         )
+        q_gap, log_prob_gap = F.advantage_parts(q[0], log_probs[:k], q[1], log_probs[k:])
         out.update(
             loss_transfer=(beta * cross_entropy).mean(-1),
             beta=beta.detach().mean(-1),
             advantage_source=advantage_source.detach().mean(-1),
             advantage_target=advantage_target.detach().mean(-1),
+            q_gap=q_gap.mean(-1),
+            log_prob_gap=log_prob_gap.mean(-1),
             cross_entropy=cross_entropy.detach().mean(-1),
         )
         return out
