@@ -130,8 +130,8 @@ class APTLoss(SACLoss):
     ``sync_source``), ``loss_source_qvalue`` (the source's own critic) and the detached
     diagnostics ``beta``, ``advantage_source``, ``advantage_target``, ``q_gap`` and
     ``log_prob_gap`` (`functional.advantage_parts`, on the actor loss's draws) and
-    ``cross_entropy`` (J2). Random draws, in order: the bootstrap action of pi, a_pi, a_mu, the bootstrap
-    action of mu (own critic), then a_pi' and a_mu' (``beta_grad``).
+    ``cross_entropy`` (J2). Random draws, in order: the bootstrap action of pi, a_pi, a_mu,
+    the bootstrap action of mu (own critic), then a_pi' and a_mu' (``beta_grad``).
     """
 
     @dataclass
