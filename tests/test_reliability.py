@@ -10,15 +10,16 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 import torch
-from test_driver import StopAt, sac_run
+from test_driver import SAC, TASK, StopAt, sac_run, settings
 from test_scripts import ROOT, TINY, read_metrics, run_script
 
-from aptrl_torchrl import load_source
-from aptrl_torchrl.run import Driver, make_updater
+from aptrl_torchrl import load_source, make_env
+from aptrl_torchrl.run import Driver, Run, build_sac_loss, make_updater, resume
 from aptrl_torchrl.run.run import strict_json
 
 
@@ -60,6 +61,55 @@ def test_a_second_signal_stops_at_once_without_crashing(tmp_path):
         assert summary["status"] == "interrupted" and "twice" in summary["reason"]
         assert result.interrupted
         assert summary["frames"] == 200  # the last evaluation; no final one after a second signal
+
+
+class SignalBetweenEvaluations(Driver):
+    """Sends itself SIGTERM after the batch that reaches 150 frames (evaluations: every 100)."""
+
+    def step(self) -> None:
+        super().step()
+        if self.runs[0].frames == 150:
+            os.kill(os.getpid(), signal.SIGTERM)
+
+
+def tracked_sac_run(folder: Path, seed: int, resuming: bool = False) -> Run:
+    env = make_env(TASK, seed=seed)
+    torch.manual_seed(seed)
+    loss, actor = build_sac_loss(env, SAC)
+    run_settings = replace(settings(seed, total_frames=300), tracked=("entropy", "alpha"))
+    return Run(run_settings, folder, loss, actor, env=env, resuming=resuming)
+
+
+def test_sigterm_between_evaluations_stops_without_one_and_resumes_exactly(tmp_path):
+    """No evaluation at the stop (it would delay it and add a row off the schedule); the
+    resume file is written at the stop's batch, loss means included, so the resumed runs
+    end with the uninterrupted runs' rows, bit for bit (eager updater)."""
+    straight = [tracked_sac_run(tmp_path / "straight" / f"seed{s}", s) for s in (0, 1)]
+    Driver([make_updater(straight, fast=False)], progress_bar=False).train()
+    folders = [tmp_path / "stopped" / f"seed{s}" for s in (0, 1)]
+    resume_file = tmp_path / "stopped" / "resume.pt"
+    runs = [tracked_sac_run(folder, s) for s, folder in enumerate(folders)]
+    stopped = SignalBetweenEvaluations(
+        [make_updater(runs, fast=False)], progress_bar=False, resume_file=resume_file
+    )
+    for result in stopped.train():
+        assert result.interrupted and [row["frames"] for row in result.rows] == [0, 100]
+        assert "after a batch" in summary_of(result.folder)["reason"]
+    runs = [tracked_sac_run(folder, s, resuming=True) for s, folder in enumerate(folders)]
+    again = Driver([make_updater(runs, fast=False)], progress_bar=False, resume_file=resume_file)
+    again.load(resume.read(resume_file))
+    again.train()
+    for seed in (0, 1):
+        expected = read_metrics(tmp_path / "straight" / f"seed{seed}")
+        got = read_metrics(folders[seed])
+        assert (
+            [r["frames"] for r in got]
+            == [r["frames"] for r in expected]
+            == ["0", "100", "200", "300"]
+        )
+        for row, reference in zip(got, expected, strict=True):
+            for key in ("eval_return", "entropy", "alpha"):
+                assert row[key] == reference[key], (seed, row["frames"], key)
 
 
 def test_a_folder_holds_one_run(tmp_path):

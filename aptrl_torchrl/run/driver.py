@@ -11,7 +11,9 @@ Each run belongs to one updater (`updaters.py`); all runs step in lockstep, batc
 
 Scratch SAC next to APT-RL is a sibling run in the same driver (its own updater), so tau is
 read from two runs' metrics at each evaluation. Ctrl-C or SIGTERM stops after the current
-batch and still writes every run's final evaluation, checkpoint and summary.
+batch, within seconds (schedulers kill soon after their SIGTERM): each run's summary is
+written and, with a resume file, the driver's state at that batch, so that a resumed run
+continues from it with no row lost or added; the checkpoint is the last evaluation's.
 """
 
 from __future__ import annotations
@@ -272,7 +274,9 @@ class Driver:
         name = signal.Signals(self.stop_signal).name
         if self.stopping_now:
             return self.finish(wall, "interrupted", f"{name} twice: stopped at once", final=False)
-        return self.finish(wall, "interrupted", f"{name}: stopped after a batch")
+        if self.resume_file is not None:  # a whole batch: resumable from here, not evaluated
+            resume.save(self, self.resume_file, self.resume_extra)
+        return self.finish(wall, "interrupted", f"{name}: stopped after a batch", final=False)
 
     def _loop(self) -> None:
         self.start()

@@ -52,6 +52,12 @@ class LossMeans:
                 self._sums[key] = self._sums.get(key, 0.0) + value.float().mean().item()
         self._count += 1
 
+    def state_dict(self) -> dict[str, Any]:
+        return {"sums": dict(self._sums), "count": self._count}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self._sums, self._count = dict(state["sums"]), int(state["count"])
+
     def pop(self, keys: Iterable[str] | None = None) -> dict[str, float]:
         """The means since the last call (NaN for `keys` that no update produced)."""
         count = self._count or float("nan")

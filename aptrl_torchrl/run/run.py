@@ -272,6 +272,8 @@ class Run:
                 "erosion_warned": evaluator._erosion_warned,
                 "elapsed": time.perf_counter() - evaluator.start,
             },
+            # the loss means since the last evaluation and log (a stop between evaluations)
+            "loss_means": {"eval": self.losses.state_dict(), "log": self._logged.state_dict()},
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -292,6 +294,9 @@ class Run:
         evaluator.start = time.perf_counter() - evaluation["elapsed"]
         if evaluator.last_row is not None:
             truncate_table(evaluator.table, evaluator.last_row["frames"])
+        if "loss_means" in state:  # resume files written before it held none
+            self.losses.load_state_dict(state["loss_means"]["eval"])
+            self._logged.load_state_dict(state["loss_means"]["log"])
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

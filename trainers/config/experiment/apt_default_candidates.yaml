@@ -29,12 +29,18 @@ algorithms:                # the candidates, beside reduced_scale.yaml's sac and
     script: apt            # compute_advantage): does beta_t then stay near 1 on damping?
     overrides: [loss.advantage=authors, collector.source_frames=1000, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
+  apt_q_advantage:         # the source warm-up with eq. eq:adv_old: A_S - A_T = Q(a_mu) - Q(a_pi),
+    script: apt            # no entropy terms
+    overrides: [loss.advantage=q, collector.source_frames=1000, tau.mode=off,
+                collector.init_random_frames=2000, eval.interval=1500]
 grid:
   - tasks: [halfcheetah/reward/T1]
     algorithms: [sac, apt_random_warmup, apt_sample_beta, apt_source_warmup, apt_sample_beta_source_warmup]
   - tasks: [halfcheetah/damping/T2]
     algorithms: [sac, apt_random_warmup, apt_sample_beta, apt_source_warmup, apt_sample_beta_source_warmup]
-  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2]
+  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/reward/T1]
     algorithms: [apt_authors_advantage]
+  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/reward/T1]
+    algorithms: [apt_q_advantage]
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4]
     algorithms: [sac, apt_random_warmup, apt_source_warmup, apt_sample_beta_source_warmup]
