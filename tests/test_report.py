@@ -20,6 +20,7 @@ from aptrl_torchrl.analysis.claims import (
     claim_fixed_beta,
     claim_tau_follows_similarity,
     difference,
+    judge_claims,
     tau_gap,
 )
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
@@ -113,6 +114,23 @@ def test_reversed_gains_refute_the_claims(tmp_path):
     )
     assert claim_beats_scratch(results, results.tasks).verdict == NOT_REPRODUCED
     assert claim_tau_follows_similarity(results, DAMPING, None).verdict == NOT_REPRODUCED
+
+
+def test_the_authors_cells_get_their_own_verdicts(tmp_path):
+    """`apt_authors` judged on its own runs: a copy of the reversed gains' APT-RL cells."""
+    from aptrl_torchrl.analysis.report import write_report
+
+    good = make_results(tmp_path / "good", dict(zip(DAMPING, [900, 500, 100], strict=True)))
+    bad = make_results(tmp_path / "bad", dict(zip(DAMPING, [-100, 500, 900], strict=True)))
+    for task in DAMPING:
+        (bad / task / "apt").rename(good / task / "apt_authors")
+    results = ExperimentResults.load(good)
+    default, authors = (judge_claims(results, DAMPING, apt=a) for a in ("apt", "apt_authors"))
+    assert [c.verdict for c in default[:1] + default[3:5]] == [REPRODUCED] * 3
+    assert [authors[0].verdict, authors[3].verdict] == [NOT_REPRODUCED, NOT_REPRODUCED]
+    assert authors[5].verdict == INCONCLUSIVE and "apt_authors" in authors[5].evidence
+    section = write_report(good).read_text().split("### The same claims for the authors' code")
+    assert len(section) == 2 and "1. **APT-RL >= SAC" in section[1]
 
 
 def test_beta_that_never_nears_one_refutes_the_beta_claim(tmp_path):

@@ -262,6 +262,16 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
         *[claim.line() for claim in judge_claims(results, family, similarity, planned)],
         "",
     ]
+    if "apt_authors" in results.algorithms():
+        lines += [
+            "### The same claims for the authors' code (`apt_authors`, `preset=authors`)",
+            "",
+            *[
+                claim.line()
+                for claim in judge_claims(results, family, similarity, planned, "apt_authors")
+            ],
+            "",
+        ]
     # the targets of the main comparison (all of them in an experiment without `apt` cells)
     main = [t for t in results.tasks if "apt" in results.algorithms(t)] or list(results.tasks)
     apt_variants = [*APT_VARIANTS, *(a for a in results.algorithms() if a.startswith("apt_"))]

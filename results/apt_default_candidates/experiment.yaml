@@ -93,6 +93,22 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
+  apt_authors_advantage:
+    script: apt
+    overrides:
+    - loss.advantage=authors
+    - collector.source_frames=1000
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+  apt_q_advantage:
+    script: apt
+    overrides:
+    - loss.advantage=q
+    - collector.source_frames=1000
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
 name: apt_default_candidates
 description: APT-RL variants on the adversarial reward T1 and damping T1, T2, T4,
   15k frames, 5 seeds
@@ -125,6 +141,18 @@ grid:
   - apt_sample_beta
   - apt_source_warmup
   - apt_sample_beta_source_warmup
+- tasks:
+  - halfcheetah/damping/T1
+  - halfcheetah/damping/T2
+  - halfcheetah/reward/T1
+  algorithms:
+  - apt_authors_advantage
+- tasks:
+  - halfcheetah/damping/T1
+  - halfcheetah/damping/T2
+  - halfcheetah/reward/T1
+  algorithms:
+  - apt_q_advantage
 - tasks:
   - halfcheetah/damping/T1
   - halfcheetah/damping/T4
