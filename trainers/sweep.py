@@ -42,13 +42,18 @@ def load_experiment(cfg: DictConfig) -> Experiment:
         names = ", ".join(sorted(p.stem for p in EXPERIMENTS.glob("*.yaml")))
         raise ConfigError(f"experiment=<name> is required, one of: {names}.")
     experiment = Experiment.from_dict(OmegaConf.to_container(cfg.experiment, resolve=True))
-    if cfg.only:
-        unknown = set(cfg.only) - set(experiment.algorithms)
-        if unknown:
-            raise ConfigError(f"only names unknown algorithms {sorted(unknown)}.")
-        cells = tuple(cell for cell in experiment.cells if cell[1] in cfg.only)
-        experiment = Experiment(**{**experiment.__dict__, "cells": cells})
-    return experiment
+    cells = experiment.cells
+    for option, index, known, what in (
+        ("only", 1, set(experiment.algorithms), "algorithms"),
+        ("only_tasks", 0, {task for task, _ in experiment.cells}, "tasks of the grid"),
+    ):
+        chosen = cfg.get(option)
+        if chosen:
+            unknown = set(chosen) - known
+            if unknown:
+                raise ConfigError(f"{option} names unknown {what} {sorted(unknown)}.")
+            cells = tuple(cell for cell in cells if cell[index] in chosen)
+    return Experiment(**{**experiment.__dict__, "cells": cells})
 
 
 def record(outcome: JobOutcome, path: Path) -> None:

@@ -19,6 +19,7 @@ runs_root: runs/sweeps    # run folders (checkpoints, resume.pt): never committe
 results_root: results     # the small files, committed
 dry_run: false            # list the jobs and their state; run nothing
 only: null                # a list of algorithm names: run only their cells
+only_tasks: null          # a list of task names: run only their cells (with `only`: both)
 
 hydra:
   run:
