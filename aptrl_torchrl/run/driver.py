@@ -11,7 +11,7 @@ Each run belongs to one updater (`updaters.py`); all runs step in lockstep, batc
 
 Scratch SAC next to APT-RL is a sibling run in the same driver (its own updater), so tau is
 read from two runs' metrics at each evaluation. Ctrl-C or SIGTERM stops after the current
-batch, within seconds (schedulers kill soon after their SIGTERM): each run's summary is
+batch, without evaluating (schedulers kill soon after their SIGTERM): each run's summary is
 written and, with a resume file, the driver's state at that batch, so that a resumed run
 continues from it with no row lost or added; the checkpoint is the last evaluation's.
 """
