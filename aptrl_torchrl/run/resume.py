@@ -1,4 +1,5 @@
-"""Exact resume: everything a `Driver` needs to continue, in one file written at each evaluation.
+"""Exact resume: everything a `Driver` needs to continue, in one file written at each evaluation
+and at the batch where a first stop signal ends the training.
 
 The resume file (`resume.pt`, written atomically) holds, for every run: the loss's parameters
 and target networks (alpha, the source actor and critic included), its replay buffer, its
