@@ -196,3 +196,41 @@ def test_apt_warm_up_acts_with_the_source_first(tmp_path, fast):
     assert (actions[50:] - 0.5).abs().max() > 0.5  # uniform in [-1, 1]
     with pytest.raises(ValueError, match="cannot exceed init_random_frames"):
         CollectSettings(1000, 50, init_random_frames=100, source_frames=200)
+
+
+def test_fused_runs_are_evaluated_in_one_call_with_their_torchrl_actors_returns(tmp_path):
+    """A fused updater's targets and sources act through one ensemble call per step in the
+    Driver's evaluation; actions and returns equal the torchrl actors' called one by one."""
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from aptrl_torchrl.run.evaluation import evaluate_policies
+
+    untrained_halfcheetah_checkpoint(tmp_path / "source.pt", hidden=(16, 16))
+    runs = []
+    for seed in (0, 1):
+        env = make_env(TASK, seed=seed)
+        torch.manual_seed(seed)
+        loss, actor = build_apt_loss(env, tmp_path / "source.pt", SAC)  # the source is updated
+        source = loss.source_actor_network
+        folder = tmp_path / f"s{seed}"
+        runs.append(Run(settings(seed, 200), folder, loss, actor, env=env, source_actor=source))
+    driver = Driver([make_updater(runs)], progress_bar=False)
+    driver.train()
+    groups = driver._batched_actions()
+    assert [rows for rows, _ in groups] == [[0, 1], [2, 3]]  # targets, then sources
+
+    observation = torch.randn(2, runs[0].env.observation_spec["observation"].shape[-1])
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        for (_, act), name in zip(groups, ("policy", "source_policy"), strict=True):
+            one_by_one = [
+                getattr(run.evaluator, name)(run.env.reset().set("observation", obs))["action"]
+                for run, obs in zip(runs, observation, strict=True)
+            ]
+            torch.testing.assert_close(act(observation), torch.stack(one_by_one))
+
+    s = runs[0].settings.eval
+    policies = [getattr(run.evaluator, name) for run, name in driver.evaluated]
+    args = (driver.eval_env, driver.eval_envs, policies, 2, s.seed, 50)
+    batched = evaluate_policies(*args, batched_actions=groups)
+    torch.testing.assert_close(batched, evaluate_policies(*args), rtol=1e-5, atol=1e-4)
+    assert batched[0].ne(batched[2]).all()  # the target and its (updated) source differ

@@ -23,11 +23,13 @@ import time
 import warnings
 from collections import defaultdict
 from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 import torch
 from tensordict import TensorDictBase
+from torch import Tensor
 from torchrl.envs import EnvBase, SerialEnv
 from tqdm import tqdm
 
@@ -215,14 +217,21 @@ class Driver:
         """Every run's evaluation (weights synced first), then tau from the runs' metrics.
 
         All runs' policies and APT-RL's sources are evaluated together, each in its own eval
-        env, with the episodes each would get alone (`evaluate_policies`).
+        env, with the episodes each would get alone (`evaluate_policies`); a fused updater's
+        policies act through one ensemble call per step (`_batched_actions`).
         """
         for updater in self.updaters:
             updater.sync()
         s = self.runs[0].settings.eval
         policies = [getattr(run.evaluator, name) for run, name in self.evaluated]
         returns = evaluate_policies(
-            self.eval_env, self.eval_envs, policies, s.episodes, s.seed, s.max_steps
+            self.eval_env,
+            self.eval_envs,
+            policies,
+            s.episodes,
+            s.seed,
+            s.max_steps,
+            self._batched_actions(),
         )
         by_run = {}
         for (run, name), run_returns in zip(self.evaluated, returns, strict=True):
@@ -236,6 +245,19 @@ class Driver:
             clock = time.perf_counter()
             resume.save(self, self.resume_file, self.resume_extra)
             self.timings["resume"] += time.perf_counter() - clock
+
+    def _batched_actions(self) -> list[tuple[list[int], Callable[[Tensor], Tensor]]]:
+        """(rows, act) for each updater that acts its runs' evaluated policies (targets, or
+        APT-RL's sources) in one call (`deterministic_actions`): rows index `self.evaluated`."""
+        row_of = {(id(run), name): row for row, (run, name) in enumerate(self.evaluated)}
+        groups = []
+        for updater in self.updaters:
+            act = getattr(updater, "deterministic_actions", None)
+            for name, source in (("policy", False), ("source_policy", True)):
+                rows = [row_of.get((id(run), name)) for run in updater.runs]
+                if act is not None and None not in rows:
+                    groups.append((rows, partial(act, source=source)))
+        return groups
 
     def load(self, payload: dict[str, Any]) -> None:
         """Continue from a resume file's payload (`resume.read`)."""

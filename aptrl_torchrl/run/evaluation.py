@@ -8,6 +8,7 @@ from collections.abc import Callable, Sequence
 
 import torch
 from tensordict import TensorDictBase
+from torch import Tensor
 from torchrl.envs import EnvBase
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
@@ -44,6 +45,10 @@ def evaluate_policy(
     return returns
 
 
+BatchedActions = Callable[[Tensor], Tensor]
+"""Observations [m, obs] of m policies -> their deterministic actions [m, A], in one call."""
+
+
 @torch.no_grad()
 def evaluate_policies(
     env: EnvBase,
@@ -52,11 +57,20 @@ def evaluate_policies(
     episodes: int,
     seed: int,
     max_steps: int = 1000,
+    batched_actions: Sequence[tuple[Sequence[int], BatchedActions]] = (),
 ) -> torch.Tensor:
     """Deterministic returns [M, episodes] of M policies stepped together: policy m acts in
     `envs[m]`, the m-th sub-env of the batched `env` (a `SerialEnv`), and episode i of every
     sub-env is seeded with `seed + i`. Each policy gets the episodes `evaluate_policy` gives it
-    alone; an episode ends at its first done (or `max_steps`), as `break_when_any_done` does."""
+    alone; an episode ends at its first done (or `max_steps`), as `break_when_any_done` does.
+
+    `batched_actions` lists (rows, act): the policies at `rows` act through one call of `act`
+    on their stacked observations (a fused ensemble's, `FusedUpdater.deterministic_actions`)
+    instead of one torchrl call each; the other rows call their policy.
+    """
+    grouped = [(list(rows), act) for rows, act in batched_actions]
+    covered = {row for rows, _ in grouped for row in rows}
+    alone = [m for m in range(len(policies)) if m not in covered]
     returns = torch.zeros(len(policies), episodes)
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         for i in range(episodes):
@@ -65,8 +79,12 @@ def evaluate_policies(
             state = env.reset()
             alive = torch.ones(len(policies), dtype=torch.bool)
             for _ in range(max_steps):
-                steps = zip(policies, state.unbind(0), strict=True)
-                state["action"] = torch.stack([policy(td)["action"] for policy, td in steps])
+                actions = torch.empty(env.action_spec.shape, dtype=env.action_spec.dtype)
+                for rows, act in grouped:
+                    actions[rows] = act(state["observation"][rows])
+                for m in alone:
+                    actions[m] = policies[m](state[m])["action"]
+                state["action"] = actions
                 transition, state = env.step_and_maybe_reset(state)
                 returns[:, i] += transition["next", "reward"].reshape(-1) * alive
                 alive &= ~transition["next", "done"].reshape(-1)

@@ -290,6 +290,16 @@ class FusedUpdate(nn.Module):
         if self.apt:
             self.num_updates = int(self.losses[0].num_updates)
 
+    @torch.no_grad()
+    def deterministic_actions(self, observation: Tensor, source: bool = False) -> Tensor:
+        """Each run's deterministic action [K, N, A] at `observation` [K, N, obs], in one
+        ensemble call: centre + half_range * tanh(loc), what its torchrl actor (with `source`:
+        its source actor mu_psi) acts under `ExplorationType.DETERMINISTIC`."""
+        if source and not self.apt:
+            raise ValueError("Only APT-RL runs have a source actor.")
+        loc, _ = self.head((self.source if source else self.actor)(observation))
+        return F.tanh_normal_action(loc, loc, torch.zeros_like(loc), self.centre, self.half_range)
+
     def state_dict_for_resume(self) -> dict:
         return {
             "optimizer": self.optimizer.state_dict(),

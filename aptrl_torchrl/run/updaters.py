@@ -243,6 +243,13 @@ class FusedUpdater(_OffPolicy):
         tensordict["action"] = action.cpu()
         return tensordict
 
+    def deterministic_actions(self, observation: Tensor, source: bool = False) -> Tensor:
+        """The runs' evaluation actions [K, A] at their observations [K, obs] in one batched
+        call (`FusedUpdate.deterministic_actions`; the weights are the ensemble's, which
+        `sync` writes into the torchrl actors)."""
+        actions = self.fused.deterministic_actions(observation.to(self.device).unsqueeze(1), source)
+        return actions.squeeze(1).cpu()
+
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         total = None
         for _ in range(self.updates_per_batch):
