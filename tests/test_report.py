@@ -192,3 +192,12 @@ def test_the_parts_of_the_advantage_gap_are_drawn_when_logged(tmp_path):
     write_report(folder)
     for name in ("q_gap.png", "entropy_gap.png"):
         assert (folder / name).stat().st_size > 1000
+
+
+def test_every_algorithm_of_a_large_report_gets_its_own_line():
+    """Up to 20 variants beyond the named ones: no two share colour and line style."""
+    from aptrl_torchrl.analysis.report_figures import COLORS, color, line_style
+
+    names = [*COLORS, *(f"apt_variant{i}" for i in range(12))]
+    looks = {(color(name, i), line_style(name)) for i, name in enumerate(names)}
+    assert len(looks) == len(names)

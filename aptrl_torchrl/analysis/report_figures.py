@@ -43,7 +43,13 @@ COLORS = dict(
 
 
 def color(algorithm: str, index: int):
-    return COLORS.get(algorithm, plt.get_cmap("Dark2").colors[index % 8])
+    """The named algorithms' tab10 colour; any other takes tab20b's `index`-th (20 colours
+    apart from tab10's) and is drawn dashed (`line_style`)."""
+    return COLORS.get(algorithm, plt.get_cmap("tab20b").colors[index % 20])
+
+
+def line_style(algorithm: str) -> str:
+    return "-" if algorithm in COLORS else "--"
 
 
 def _grid(count: int, title: str) -> tuple[plt.Figure, np.ndarray]:
@@ -57,7 +63,7 @@ def _grid(count: int, title: str) -> tuple[plt.Figure, np.ndarray]:
 
 
 def _band(ax, frames, mean, low, high, label, c) -> None:
-    ax.plot(frames, mean, color=c, label=label, lw=1.6)
+    ax.plot(frames, mean, color=c, label=label, lw=1.6, ls=line_style(label))
     if low is not None:
         ax.fill_between(frames, low, high, color=c, alpha=0.18, lw=0)
 
@@ -166,7 +172,7 @@ def profile_figure(
     fig, ax = plt.subplots(figsize=(6, 3.8))
     for index, (algorithm, profile) in enumerate(profiles.items()):
         c = color(algorithm, index)
-        ax.plot(thresholds, profile, color=c, label=algorithm)
+        ax.plot(thresholds, profile, color=c, label=algorithm, ls=line_style(algorithm))
         ax.fill_between(thresholds, cis[algorithm][0], cis[algorithm][1], color=c, alpha=0.18)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("fraction of runs with score > x")
