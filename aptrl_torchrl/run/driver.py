@@ -29,13 +29,12 @@ from typing import Any
 
 import torch
 from tensordict import TensorDictBase
-from torch import Tensor
 from torchrl.envs import EnvBase, SerialEnv
 from tqdm import tqdm
 
 from ..analysis.curves import plot_run, plot_seeds
 from . import resume
-from .evaluation import evaluate_policies
+from .evaluation import BatchedActions, evaluate_policies
 from .run import Run, RunResult
 from .updaters import Updater
 
@@ -246,7 +245,7 @@ class Driver:
             resume.save(self, self.resume_file, self.resume_extra)
             self.timings["resume"] += time.perf_counter() - clock
 
-    def _batched_actions(self) -> list[tuple[list[int], Callable[[Tensor], Tensor]]]:
+    def _batched_actions(self) -> list[tuple[list[int], BatchedActions]]:
         """(rows, act) for each updater that acts its runs' evaluated policies (targets, or
         APT-RL's sources) in one call (`deterministic_actions`): rows index `self.evaluated`."""
         row_of = {(id(run), name): row for row, (run, name) in enumerate(self.evaluated)}
