@@ -297,8 +297,9 @@ class FusedUpdate(nn.Module):
         its source actor mu_psi) acts under `ExplorationType.DETERMINISTIC`."""
         if source and not self.apt:
             raise ValueError("Only APT-RL runs have a source actor.")
-        loc, _ = self.head((self.source if source else self.actor)(observation))
-        return F.tanh_normal_action(loc, loc, torch.zeros_like(loc), self.centre, self.half_range)
+        loc, scale = self.head((self.source if source else self.actor)(observation))
+        no_noise = torch.zeros_like(loc)
+        return F.tanh_normal_action(loc, scale, no_noise, self.centre, self.half_range)
 
     def state_dict_for_resume(self) -> dict:
         return {
