@@ -37,11 +37,14 @@ from typing import Any
 
 import gymnasium as gym
 import mujoco
+import torch
 import yaml
 from torchrl.envs import (
     Compose,
     DoubleToFloat,
+    EnvBase,
     GymEnv,
+    GymWrapper,
     InitTracker,
     RewardSum,
     Transform,
@@ -301,37 +304,91 @@ def get_task(task: str) -> TaskSpec:
     )
 
 
+TASK_TAG = "_aptrl_task"
+"""The attribute `make_env` sets on its envs: (task name, geometry), read by `vectorize`."""
+
+
+def vector_base(gym_envs: Sequence[gym.Env], device: str | torch.device = "cpu") -> GymWrapper:
+    """gymnasium envs as one torchrl `GymWrapper` of batch size [N] over a synchronous vector
+    env with `AutoresetMode.DISABLED`: torchrl resets the done sub-envs (`_reset` mask), each
+    with the env's own unseeded `reset()`, as a single `GymEnv` would."""
+    vector = gym.vector.SyncVectorEnv(
+        [lambda env=env: env for env in gym_envs],
+        autoreset_mode=gym.vector.AutoresetMode.DISABLED,
+    )
+    return GymWrapper(vector, device=device)
+
+
+def _task_env(base: GymWrapper, spec: TaskSpec, edits: Sequence[Transform]) -> TransformedEnv:
+    """`base` with the task's `edits`, float32 observations, `episode_reward` and `is_init`."""
+    if spec.reward_terms:
+        read_reward_terms(base, list(spec.reward_terms))
+    to_float = DoubleToFloat(in_keys=["observation", *(f"reward_{t}" for t in spec.reward_terms)])
+    # InitTracker: torchrl's collectors expect `is_init` (and warn without it)
+    return TransformedEnv(base, Compose(*edits, to_float, RewardSum(), InitTracker()))
+
+
 def make_env(
     task: str,
     seed: int | None = None,
     device: str = "cpu",
     geometry: str = "carry",
     render: tuple[int, int] | None = None,
+    num_envs: int | None = None,
 ) -> TransformedEnv:
     """The named task as a TorchRL env with float32 observations, `episode_reward` and
     `is_init`; with `render=(width, height)` also `pixels` from MuJoCo's offscreen renderer.
 
     `geometry` picks the reading of the Humanoid length rows: ``"carry"`` (child bodies move
-    with a capsule's end) or ``"literal"`` (the capsule alone).
+    with a capsule's end) or ``"literal"`` (the capsule alone). The task's model edits are
+    applied here, once: a step does no work for them.
+
+    `num_envs=N` gives one env of batch size [N] over a gymnasium synchronous vector env
+    (`vector_base`), each sub-env edited; `seed` then seeds sub-env i with ``seed + i``
+    (gymnasium's rule), and ``env.reset(seed=[...])`` seeds each one.
     """
     spec = get_task(task)
     if geometry not in GEOMETRY_READINGS:
         raise ValueError(f"geometry must be one of {GEOMETRY_READINGS}, got {geometry!r}.")
-    pixels = (
-        {}
-        if render is None
-        else {"from_pixels": True, "pixels_only": False, "width": render[0], "height": render[1]}
-    )
-    base = GymEnv(spec.gym_id, device=device, **spec.gym_kwargs, **pixels)
-    if spec.reward_terms:
-        read_reward_terms(base, list(spec.reward_terms))
-    to_float = DoubleToFloat(in_keys=["observation", *(f"reward_{t}" for t in spec.reward_terms)])
-    # InitTracker: torchrl's collectors expect `is_init` (and warn without it)
-    transforms = [*spec.transforms(geometry), to_float, RewardSum(), InitTracker()]
-    env = TransformedEnv(base, Compose(*transforms))
+    if num_envs is None:
+        pixels = {}
+        if render is not None:
+            width, height = render
+            pixels = {"from_pixels": True, "pixels_only": False, "width": width, "height": height}
+        base = GymEnv(spec.gym_id, device=device, **spec.gym_kwargs, **pixels)
+    else:
+        if render is not None:
+            raise ValueError("render= needs a single env: leave num_envs unset.")
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be at least 1, got {num_envs}.")
+        gym_envs = [gym.make(spec.gym_id, **spec.gym_kwargs) for _ in range(num_envs)]
+        base = vector_base(gym_envs, device)
+    env = _task_env(base, spec, spec.transforms(geometry))
     for transform in env.transform:
         if isinstance(transform, MujocoModelTransform):
             transform.check(transform.mujoco_env)  # bad names fail here, not at the first reset
+            transform.apply()
+    if render is None and num_envs is None:
+        setattr(env, TASK_TAG, (spec.name, geometry))
     if seed is not None:
         env.set_seed(seed)
     return env
+
+
+def vectorize(envs: Sequence[EnvBase]) -> TransformedEnv | None:
+    """Single envs of one task, built by `make_env`, as one env of batch size [N] that steps
+    their own gymnasium envs (model edits, RNG and state included) in one synchronous vector
+    env, with the task's other transforms once for the batch; None when the envs are not all
+    `make_env` envs of the same task (then step them as a torchrl `SerialEnv`).
+
+    The sub-envs see the gymnasium calls they would see alone, so the same seeds and actions
+    give the same transitions bit for bit (`tests/test_tasks.py`).
+    """
+    tags = {getattr(env, TASK_TAG, None) for env in envs}
+    if not envs or len(tags) != 1 or None in tags:
+        return None
+    name, geometry = tags.pop()
+    spec = get_task(name)
+    base = vector_base([env.base_env._env for env in envs], envs[0].device)
+    edits = [t for t in spec.transforms(geometry) if not isinstance(t, MujocoModelTransform)]
+    return _task_env(base, spec, edits)

@@ -15,7 +15,9 @@ Variants alternate in chunks of `--frames` frames per run, `--rounds` times, aft
 past the random frames; the table gives total frames/s, the time split into env (env steps and
 acting), buffer (extends), update (sampling, losses, backward, Adam, target update) and eval
 (with `--eval-interval`: the scripts' evaluation of the target and source actors), the
-update's share of the loop, and each variant's ratio to ``apt-fast``.
+update's and the evaluation's shares of the loop, and each variant's ratio to ``apt-fast``.
+With `--env-steps`, the env-step cost of the batched envs against a plain gymnasium loop is
+printed first (`env_steps.py`, for N = 1 and K).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import warnings
 from pathlib import Path
 
 import torch
+from env_steps import env_step_table
 
 from aptrl_torchrl import make_env
 from aptrl_torchrl.checkpoint import resolve_source
@@ -48,11 +51,16 @@ SAC = SACSettings()  # the paper's 200x4
 
 
 def make_run(
-    algorithm: str, seed: int, folder: Path, device: str, eval_interval: int | None = None
+    algorithm: str,
+    seed: int,
+    folder: Path,
+    device: str,
+    eval_interval: int | None = None,
+    eval_episodes: int = 5,
 ) -> Run:
-    evaluation = EvalSettings(interval=10**9, episodes=1, max_steps=10)
-    if eval_interval:  # the scripts' evaluation: 5 deterministic episodes of up to 1000 steps
-        evaluation = EvalSettings(interval=eval_interval)
+    evaluation = EvalSettings(interval=10**9, episodes=eval_episodes, max_steps=10)
+    if eval_interval:  # the scripts' evaluation: deterministic episodes of up to 1000 steps
+        evaluation = EvalSettings(interval=eval_interval, episodes=eval_episodes)
     settings = RunSettings(
         task=TASK,
         seed=seed,
@@ -104,9 +112,12 @@ def main() -> None:
         default=None,
         help="include evaluation (5 episodes of 1000 steps, target and source) every N frames",
     )
+    parser.add_argument("--env-steps", action="store_true", help="print env_steps.py first")
     args = parser.parse_args()
     warnings.filterwarnings("ignore")
     torch.set_num_threads(args.threads)
+    if args.env_steps:
+        env_step_table(sorted({1, args.ensemble or 1}), args.rounds)
     variants = {} if args.skip_eager else {"sac": 1, "apt": 1}
     variants["apt-fast"] = 1
     if args.ensemble:
@@ -129,16 +140,16 @@ def main() -> None:
         f"threads={args.threads} rounds={args.rounds} frames/chunk/run={args.frames} "
         f"device={device} eval every {args.eval_interval or 'never'}"
     )
-    columns = ("frames/s", "env", "buffer", "update", "eval", "update %", "vs fast")
+    columns = ("frames/s", "env", "buffer", "update", "eval", "update %", "eval %", "vs fast")
     print(f"{'variant':<12}" + "".join(f"{c:>9}" for c in columns))
     base = frames_each / walls["apt-fast"]
     for name, driver in drivers.items():
         rate = frames_each * len(driver.runs) / walls[name]
         t = driver.timings
-        share = t["update"] / walls[name]
+        share, eval_share = t["update"] / walls[name], t["eval"] / walls[name]
         print(
             f"{name:<12}{rate:>9.1f}{t['env']:>8.1f}s{t['buffer']:>8.1f}s{t['update']:>8.1f}s"
-            f"{t['eval']:>8.1f}s{100 * share:>8.1f}%{rate / base:>8.2f}x"
+            f"{t['eval']:>8.1f}s{100 * share:>8.1f}%{100 * eval_share:>8.1f}%{rate / base:>8.2f}x"
         )
 
 

@@ -219,18 +219,36 @@ def test_fused_runs_are_evaluated_in_one_call_with_their_torchrl_actors_returns(
     groups = driver._batched_actions()
     assert [rows for rows, _ in groups] == [[0, 1], [2, 3]]  # targets, then sources
 
-    observation = torch.randn(2, runs[0].env.observation_spec["observation"].shape[-1])
+    observation = torch.randn(2, 3, runs[0].env.observation_spec["observation"].shape[-1])
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         for (_, act), name in zip(groups, ("policy", "source_policy"), strict=True):
             one_by_one = [
                 getattr(run.evaluator, name)(run.env.reset().set("observation", obs))["action"]
-                for run, obs in zip(runs, observation, strict=True)
+                for run, episode_obs in zip(runs, observation, strict=True)
+                for obs in episode_obs
             ]
-            torch.testing.assert_close(act(observation), torch.stack(one_by_one))
+            torch.testing.assert_close(act(observation), torch.stack(one_by_one).view(2, 3, -1))
 
     s = runs[0].settings.eval
     policies = [getattr(run.evaluator, name) for run, name in driver.evaluated]
-    args = (driver.eval_env, driver.eval_envs, policies, 2, s.seed, 50)
+    args = (make_env(TASK, num_envs=len(policies) * 2), policies, 2, s.seed, 50)
     batched = evaluate_policies(*args, batched_actions=groups)
     torch.testing.assert_close(batched, evaluate_policies(*args), rtol=1e-5, atol=1e-4)
     assert batched[0].ne(batched[2]).all()  # the target and its (updated) source differ
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="needs CUDA")
+@pytest.mark.parametrize("fast", [True, False])
+def test_runs_train_on_cuda(tmp_path, fast):
+    """`device=cuda`: the updates run on the GPU (the envs on the CPU) and the run trains."""
+    runs = []
+    for seed in (0, 1):
+        env = make_env(TASK, seed=seed)
+        torch.manual_seed(seed)
+        loss, actor = build_sac_loss(env, SAC)
+        cuda = replace(settings(seed), device="cuda")
+        runs.append(Run(cuda, tmp_path / f"seed{seed}", loss, actor, env=env))
+    results = Driver([make_updater(runs, fast)], progress_bar=False).train()
+    assert all(r.summary["updates"] == 200 for r in results)
+    assert next(runs[0].loss.parameters()).device.type == "cuda"
+    assert all(torch.isfinite(torch.tensor(r.rows[-1]["eval_return"])) for r in results)

@@ -36,23 +36,56 @@ def test_source_return_is_recorded_and_erosion_warns_once(monkeypatch, tmp_path)
 
 
 def test_policies_evaluated_together_get_the_episodes_they_get_alone():
-    """The Driver's batched evaluation equals `evaluate_policy` of each policy on its own env,
-    episode for episode (Ant terminates early, at different steps for different policies)."""
+    """The Driver's evaluation (every episode of every policy in one vector env) gives each
+    policy the episodes `evaluate_policy` gives it on its own env: for row-wise policies the
+    same observations at every step, so the same returns up to the order of the float32 sum
+    (Ant terminates early, at different steps for different policies and episodes)."""
     import torch
+    from tensordict.nn import TensorDictModule
 
     from aptrl_torchrl import make_env
-    from aptrl_torchrl.run.driver import batched
-    from aptrl_torchrl.run.losses import make_actor_critic
 
     task = "ant/legs/T1"
-    envs = [make_env(task) for _ in range(3)]
-    torch.manual_seed(0)
-    actors = [make_actor_critic(envs[0], [16])[0] for _ in range(2)]
-    with torch.no_grad():  # large weights: some episodes fall over early
-        for p in actors[1].parameters():
-            p.mul_(30)
-    policies = [*actors, actors[0]]
-    together = evaluation.evaluate_policies(batched(envs), envs, policies, 2, 7, max_steps=200)
-    for m, policy in enumerate(policies):
-        alone = evaluation.evaluate_policy(make_env(task), policy, 2, 7, max_steps=200)
+    env = make_env(task, num_envs=3 * 2)
+
+    def policy(gain: float) -> TensorDictModule:  # row-wise: no batched matmul to round
+        return TensorDictModule(
+            lambda obs: torch.tanh(gain * obs[..., 5:13]), ["observation"], ["action"]
+        )
+
+    policies = [policy(1.0), policy(40.0), policy(-3.0)]
+    together = evaluation.evaluate_policies(env, policies, 2, 7, max_steps=300)
+    lengths = set()
+    for m, each in enumerate(policies):
+        single = make_env(task)
+        alone = []
+        for i in range(2):
+            single.set_seed(7 + i)
+            rollout = single.rollout(300, each, break_when_any_done=True)
+            alone.append(rollout["next", "reward"].sum().item())
+            lengths.add(rollout.shape[0])
         torch.testing.assert_close(together[m], torch.tensor(alone), rtol=1e-5, atol=1e-4)
+    assert len(lengths) > 1  # some episodes ended early, at different steps
+    with pytest.raises(
+        ValueError, match="need a vector env of 9 sub-envs, got batch size \\(6,\\)"
+    ):
+        evaluation.evaluate_policies(env, policies, 3, 7, max_steps=300)
+
+
+def test_a_torchrl_actor_acts_alike_on_one_env_or_many():
+    """A torchrl actor called on a policy's episodes together rounds its matmul differently
+    from one call per env: its actions agree to float32 rounding (docs/design.md section 9)."""
+    import torch
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from aptrl_torchrl import make_env
+    from aptrl_torchrl.run.losses import make_actor_critic
+
+    env = make_env("halfcheetah/damping/T1", num_envs=5)
+    torch.manual_seed(0)
+    actor = make_actor_critic(env, [64, 64])[0]
+    state = env.reset()
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        together = actor(state.clone())["action"]
+        alone = torch.cat([actor(state[i : i + 1].clone())["action"] for i in range(5)])
+    torch.testing.assert_close(together, alone, rtol=0, atol=1e-6)

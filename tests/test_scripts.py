@@ -238,3 +238,16 @@ def test_warm_up_frames_acting_with_the_source(config, overrides, frames):
     with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
         cfg = compose(config, overrides)
     assert hydra_settings.run_settings(cfg, 0, config).collect.source_frames == frames
+
+
+def test_a_run_that_can_make_no_update_is_refused_up_front():
+    """`sac.py collector.total_frames=1500` (warm-up 5000) is refused before any env is built,
+    naming the keys; a zero-shot run (utd 0) makes no update by design and is accepted."""
+    import hydra_settings
+
+    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
+        short = compose("sac", ["task=halfcheetah/damping/T1", "collector.total_frames=1500"])
+        zero_shot = compose("zeroshot", ["task=halfcheetah/damping/T1"])
+    with pytest.raises(ValueError, match=r"total_frames \(1500\) is at or below .* 5000 frames"):
+        hydra_settings.run_settings(short, 0, "sac")
+    assert hydra_settings.run_settings(zero_shot, 0, "zero_shot").updates_per_batch == 0

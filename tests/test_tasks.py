@@ -211,3 +211,59 @@ def test_bad_transform_input():
     env = TransformedEnv(GymEnv("Ant-v5"), BodyGeometry({"femur": GeomEdit(radius=0.1)}))
     with pytest.raises(ValueError, match="left_ankle_geom"):
         env.reset()
+
+
+def _transitions(env, actions):
+    state, steps = env.reset(), []
+    for action in actions:
+        state["action"] = action.clone()
+        transition, state = env.step_and_maybe_reset(state)
+        steps.append(transition)
+    return torch.stack(steps, dim=1)
+
+
+@pytest.mark.parametrize("task", ["halfcheetah/reward/T1", "ant/legs/T3"])
+def test_vectorized_envs_step_bit_for_bit_like_a_serial_env(task):
+    """`vectorize` (one gymnasium vector env) gives the transitions of a torchrl `SerialEnv`
+    of the same `make_env` envs, bit for bit: observations, re-weighted rewards, dones,
+    truncation at 1000 steps (HalfCheetah) and early termination (Ant), episode returns."""
+    from aptrl_torchrl.tasks import vectorize
+
+    seeds = (0, 1, 2)
+    serial = SerialEnv(3, [lambda env=env: env for env in [make_env(task, seed=s) for s in seeds]])
+    vector = vectorize([make_env(task, seed=s) for s in seeds])
+    low, high = serial.action_spec.space.low, serial.action_spec.space.high
+    generator = torch.Generator().manual_seed(1)
+    steps = 1050 if task.startswith("halfcheetah") else 300
+    actions = [
+        low + (high - low) * torch.rand(low.shape, generator=generator) for _ in range(steps)
+    ]
+    old, new = _transitions(serial, actions), _transitions(vector, actions)
+    assert set(old.keys(True, True)) == set(new.keys(True, True))
+    for key in old.keys(True, True):
+        assert torch.equal(old[key], new[key]), key
+    assert old["next", "done"].any()  # an episode ended inside the window
+    serial.close()
+
+
+def test_vectorize_refuses_envs_of_different_tasks_and_custom_envs():
+    from aptrl_torchrl.tasks import vectorize
+
+    one, other = make_env("halfcheetah/damping/T1"), make_env("halfcheetah/damping/T2")
+    assert vectorize([one, other]) is None
+    assert vectorize([one, GymEnv("HalfCheetah-v5")]) is None
+    assert vectorize([one, make_env("halfcheetah/damping/T1")]).batch_size == torch.Size([2])
+
+
+def test_a_vector_task_env_edits_every_sub_env():
+    env = make_env("halfcheetah/damping/T4", num_envs=3, seed=5)
+    expected = HALFCHEETAH_DAMPING["T4"]
+    for sub_env in env.base_env._env.envs:
+        model = sub_env.unwrapped.model
+        damping = [
+            model.dof_damping[model.jnt_dofadr[model.joint(j).id]] for j in HALFCHEETAH_JOINTS
+        ]
+        assert damping == list(expected)
+    check_env_specs(env)
+    with pytest.raises(ValueError, match="render= needs a single env"):
+        make_env("halfcheetah/damping/T4", num_envs=2, render=(32, 32))

@@ -2,12 +2,14 @@
 
 Each run belongs to one updater (`updaters.py`); all runs step in lockstep, batch by batch:
 
-1. collect: the runs' envs step as one torchrl `SerialEnv`; each frame, every updater writes
-   its runs' actions in one call (the fused updater: one batched actor call for all its runs);
+1. collect: the runs' envs step as one batched env (`collection_env`: one gymnasium vector
+   env under torchrl when they are `make_env` envs of one task); each frame, every updater
+   writes its runs' actions in one call (the fused updater: one batched actor call);
 2. observe: each run's batch goes to its updater (its replay buffer);
 3. update: every updater does its round of updates (after the warm-up);
-4. evaluate, when due: the updaters write their weights into the torchrl modules, every run
-   is evaluated, logged and checkpointed, then the tau hooks read the runs' metrics.
+4. evaluate, when due: the updaters write their weights into the torchrl modules, every
+   policy's episodes step together in one vector env per task, every run is logged and
+   checkpointed, then the tau hooks read the runs' metrics.
 
 Scratch SAC next to APT-RL is a sibling run in the same driver (its own updater), so tau is
 read from two runs' metrics at each evaluation. Ctrl-C or SIGTERM stops after the current
@@ -33,6 +35,7 @@ from torchrl.envs import EnvBase, SerialEnv
 from tqdm import tqdm
 
 from ..analysis.curves import plot_run, plot_seeds
+from ..tasks import make_env, vectorize
 from . import resume
 from .evaluation import BatchedActions, evaluate_policies
 from .run import Run, RunResult
@@ -89,6 +92,13 @@ def batched(envs: Sequence[EnvBase]) -> SerialEnv:
     return SerialEnv(len(envs), [lambda env=env: env for env in envs])
 
 
+def collection_env(envs: Sequence[EnvBase]) -> EnvBase:
+    """The runs' training envs as one env of batch size [N]: `make_env` envs of one task step
+    in one gymnasium vector env (`vectorize`, the same transitions as alone); any other envs
+    step as a torchrl `SerialEnv`."""
+    return vectorize(envs) or batched(envs)
+
+
 class Driver:
     """Steps the runs of `updaters` together; `relative_transfer` hooks compute tau.
 
@@ -118,14 +128,16 @@ class Driver:
         self.progress_bar = progress_bar
         collect = self.runs[0].settings.collect
         self.total_frames, self.frames_per_batch = collect.total_frames, collect.frames_per_batch
-        self.env = batched([run.env for run in self.runs])
-        # every run's policy, then every source, each in its own eval env: one batched rollout
+        self.env = collection_env([run.env for run in self.runs])
+        # every run's policy, then every source: each task's policies x episodes in one env
         with_source = [run for run in self.runs if run.source_actor is not None]
         self.evaluated = [(run, "policy") for run in self.runs]
         self.evaluated += [(run, "source_policy") for run in with_source]
-        self.eval_envs = [run.eval_env for run in self.runs]
-        self.eval_envs += [run.source_eval_env for run in with_source]
-        self.eval_env = batched(self.eval_envs)
+        episodes = self.runs[0].settings.eval.episodes
+        self.eval_groups: list[tuple[list[int], EnvBase]] = []  # rows of `evaluated`, env
+        for task in dict.fromkeys(run.settings.task for run in self.runs):
+            rows = [i for i, (run, _) in enumerate(self.evaluated) if run.settings.task == task]
+            self.eval_groups.append((rows, make_env(task, num_envs=len(rows) * episodes)))
         self._state: TensorDictBase | None = None
         self.timings: dict[str, float] = defaultdict(float)
         self.stop_requested = False
@@ -215,26 +227,18 @@ class Driver:
     def evaluate(self) -> None:
         """Every run's evaluation (weights synced first), then tau from the runs' metrics.
 
-        All runs' policies and APT-RL's sources are evaluated together, each in its own eval
-        env, with the episodes each would get alone (`evaluate_policies`); a fused updater's
-        policies act through one ensemble call per step (`_batched_actions`).
+        All runs' policies and APT-RL's sources are evaluated together: every episode of every
+        policy of one task steps in one vector env, with the episodes each policy would get
+        alone (`evaluate_policies`); a fused updater's policies act through one ensemble call
+        per step (`_batched_actions`).
         """
         for updater in self.updaters:
             updater.sync()
-        s = self.runs[0].settings.eval
-        policies = [getattr(run.evaluator, name) for run, name in self.evaluated]
-        returns = evaluate_policies(
-            self.eval_env,
-            self.eval_envs,
-            policies,
-            s.episodes,
-            s.seed,
-            s.max_steps,
-            self._batched_actions(),
-        )
-        by_run = {}
-        for (run, name), run_returns in zip(self.evaluated, returns, strict=True):
-            by_run.setdefault(id(run), {})[name] = run_returns
+        by_run: dict[int, dict[str, torch.Tensor]] = {}
+        for rows, returns in zip(self.eval_groups, self.evaluate_groups(), strict=True):
+            for row, row_returns in zip(rows[0], returns, strict=True):
+                run, name = self.evaluated[row]
+                by_run.setdefault(id(run), {})[name] = row_returns
         for run in self.runs:
             mine = by_run[id(run)]
             run.evaluate(mine["policy"], mine.get("source_policy"))
@@ -245,17 +249,32 @@ class Driver:
             resume.save(self, self.resume_file, self.resume_extra)
             self.timings["resume"] += time.perf_counter() - clock
 
-    def _batched_actions(self) -> list[tuple[list[int], BatchedActions]]:
+    def evaluate_groups(self, ensemble: bool = True) -> list[torch.Tensor]:
+        """Each task group's deterministic returns [rows, episodes] (`eval_groups`); with
+        `ensemble`, fused updaters act through their ensemble (`_batched_actions`)."""
+        s = self.runs[0].settings.eval
+        out = []
+        for rows, env in self.eval_groups:
+            policies = [getattr(self.evaluated[r][0].evaluator, self.evaluated[r][1]) for r in rows]
+            groups = self._batched_actions(rows) if ensemble else []
+            out.append(evaluate_policies(env, policies, s.episodes, s.seed, s.max_steps, groups))
+        return out
+
+    def _batched_actions(
+        self, rows: Sequence[int] | None = None
+    ) -> list[tuple[list[int], BatchedActions]]:
         """(rows, act) for each updater that acts its runs' evaluated policies (targets, or
-        APT-RL's sources) in one call (`deterministic_actions`): rows index `self.evaluated`."""
-        row_of = {(id(run), name): row for row, (run, name) in enumerate(self.evaluated)}
+        APT-RL's sources) in one call (`deterministic_actions`): rows index `rows` (default:
+        all of `self.evaluated`)."""
+        rows = range(len(self.evaluated)) if rows is None else rows
+        row_of = {(id(self.evaluated[r][0]), self.evaluated[r][1]): i for i, r in enumerate(rows)}
         groups = []
         for updater in self.updaters:
             act = getattr(updater, "deterministic_actions", None)
             for name, source in (("policy", False), ("source_policy", True)):
-                rows = [row_of.get((id(run), name)) for run in updater.runs]
-                if act is not None and None not in rows:
-                    groups.append((rows, partial(act, source=source)))
+                members = [row_of.get((id(run), name)) for run in updater.runs]
+                if act is not None and None not in members:
+                    groups.append((members, partial(act, source=source)))
         return groups
 
     def load(self, payload: dict[str, Any]) -> None:
@@ -363,7 +382,7 @@ class Driver:
         return extra
 
     def _close(self) -> None:
-        for env in (self.env, self.eval_env):
+        for env in (self.env, *(env for _, env in self.eval_groups)):
             if not env.is_closed:  # a batched env that never stepped was never started
                 env.close()
 

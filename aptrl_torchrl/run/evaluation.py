@@ -46,51 +46,68 @@ def evaluate_policy(
 
 
 BatchedActions = Callable[[Tensor], Tensor]
-"""Observations [m, obs] of m policies -> their deterministic actions [m, A], in one call."""
+"""Observations [m, E, obs] of m policies in E envs each -> their deterministic actions
+[m, E, A], in one call."""
+
+
+def seed_episodes(env: EnvBase, seeds: Sequence[int]) -> None:
+    """Seed sub-env j of the vector env `env` (`make_env(..., num_envs=N)`) with `seeds[j]`, as
+    ``set_seed`` seeds a single env (a seeded reset; the episode starts at the next reset)."""
+    env.reset(seed=[int(seed) for seed in seeds])
 
 
 @torch.no_grad()
 def evaluate_policies(
     env: EnvBase,
-    envs: Sequence[EnvBase],
     policies: Sequence[Callable],
     episodes: int,
     seed: int,
     max_steps: int = 1000,
     batched_actions: Sequence[tuple[Sequence[int], BatchedActions]] = (),
 ) -> torch.Tensor:
-    """Deterministic returns [M, episodes] of M policies stepped together: policy m acts in
-    `envs[m]`, the m-th sub-env of the batched `env` (a `SerialEnv`), and episode i of every
-    sub-env is seeded with `seed + i`. Each policy gets the episodes `evaluate_policy` gives it
-    alone; an episode ends at its first done (or `max_steps`), as `break_when_any_done` does.
+    """Deterministic returns [M, episodes] of M policies, all episodes stepped together: `env`
+    is a vector env of ``M * episodes`` sub-envs (`make_env(task, num_envs=...)`), sub-env
+    ``m * episodes + i`` runs episode i of policy m, seeded with `seed + i`. Each policy gets
+    the episodes `evaluate_policy` gives it alone (up to the float rounding of a batched
+    actor call, which the dynamics amplify over long episodes: docs/design.md section 9); an
+    episode ends at its first done (or `max_steps`), as `break_when_any_done` does.
 
     `batched_actions` lists (rows, act): the policies at `rows` act through one call of `act`
-    on their stacked observations (a fused ensemble's, `FusedUpdater.deterministic_actions`)
-    instead of one torchrl call each; the other rows call their policy.
+    on their observations [len(rows), episodes, obs] (a fused ensemble's,
+    `FusedUpdater.deterministic_actions`) instead of one torchrl call each; every other policy
+    acts through one call on its `episodes` sub-envs.
     """
+    m_count = len(policies)
+    if env.batch_size != torch.Size([m_count * episodes]):
+        raise ValueError(
+            f"{m_count} policies x {episodes} episodes need a vector env of "
+            f"{m_count * episodes} sub-envs, got batch size {tuple(env.batch_size)}."
+        )
     grouped = [(list(rows), act) for rows, act in batched_actions]
     covered = {row for rows, _ in grouped for row in rows}
-    alone = [m for m in range(len(policies)) if m not in covered]
-    returns = torch.zeros(len(policies), episodes)
+    alone = [m for m in range(m_count) if m not in covered]
+    seed_episodes(env, [seed + i for _ in range(m_count) for i in range(episodes)])
+    state = env.reset()
+    returns = torch.zeros(m_count * episodes)
+    alive = torch.ones(m_count * episodes, dtype=torch.bool)
+    shape = (m_count, episodes)
     with set_exploration_type(ExplorationType.DETERMINISTIC):
-        for i in range(episodes):
-            for sub_env in envs:
-                sub_env.set_seed(seed + i)
-            state = env.reset()
-            alive = torch.ones(len(policies), dtype=torch.bool)
-            for _ in range(max_steps):
-                actions = torch.empty(env.action_spec.shape, dtype=env.action_spec.dtype)
-                for rows, act in grouped:
-                    actions[rows] = act(state["observation"][rows])
-                for m in alone:
-                    actions[m] = policies[m](state[m])["action"]
-                state["action"] = actions
-                transition, state = env.step_and_maybe_reset(state)
-                returns[:, i] += transition["next", "reward"].reshape(-1) * alive
-                alive &= ~transition["next", "done"].reshape(-1)
-                if not alive.any():
-                    break
-    return returns
+        for _ in range(max_steps):
+            actions = torch.empty(env.action_spec.shape, dtype=env.action_spec.dtype)
+            per_policy = actions.view(*shape, -1)
+            observation = state["observation"].view(*shape, -1)
+            for rows, act in grouped:
+                per_policy[rows] = act(observation[rows])
+            for m in alone:
+                episodes_of_m = slice(m * episodes, (m + 1) * episodes)
+                actions[episodes_of_m] = policies[m](state[episodes_of_m])["action"]
+            state["action"] = actions
+            transition, state = env.step_and_maybe_reset(state)
+            returns += transition["next", "reward"].reshape(-1) * alive
+            alive &= ~transition["next", "done"].reshape(-1)
+            if not alive.any():
+                break
+    return returns.view(shape)
 
 
 class Evaluator:

@@ -123,10 +123,7 @@ class Run:
         self.algorithm = settings.algorithm
         self.seed = settings.seed
         self.env = env if env is not None else make_env(settings.task, seed=settings.seed)
-        self.eval_env = make_env(settings.task, seed=settings.eval.seed)
-        self.source_eval_env = None  # the source's own copy, so both are evaluated together
-        if source_actor is not None:
-            self.source_eval_env = make_env(settings.task, seed=settings.eval.seed)
+        self.eval_env = make_env(settings.task, seed=settings.eval.seed)  # the Evaluator's own
         self.loss = loss.to(self.device)
         self.actor = actor.to(self.device)
         self.source_actor = None if source_actor is None else source_actor.to(self.device)

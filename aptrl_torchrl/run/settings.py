@@ -147,6 +147,17 @@ class RunSettings:
     log: LogSettings = field(default_factory=LogSettings)
     tracked: tuple[str, ...] = ()
 
+    def __post_init__(self) -> None:
+        first = self.collect.first_update
+        if self.updates_per_batch and self.collect.total_frames <= first:
+            raise ValueError(
+                f"total_frames ({self.collect.total_frames}) is at or below the first update "
+                f"at {first} frames (init_random_frames={self.collect.init_random_frames}, "
+                f"learning_starts={self.collect.learning_starts}): the run could make no "
+                "update. Raise collector.total_frames or lower collector.init_random_frames "
+                "(and collector.learning_starts)."
+            )
+
     @property
     def updates_per_batch(self) -> int:
         return int(self.collect.frames_per_batch * self.optim.utd)

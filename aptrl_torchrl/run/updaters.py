@@ -244,11 +244,10 @@ class FusedUpdater(_OffPolicy):
         return tensordict
 
     def deterministic_actions(self, observation: Tensor, source: bool = False) -> Tensor:
-        """The runs' evaluation actions [K, A] at their observations [K, obs] in one batched
-        call (`FusedUpdate.deterministic_actions`; the weights are the ensemble's, which
-        `sync` writes into the torchrl actors)."""
-        actions = self.fused.deterministic_actions(observation.to(self.device).unsqueeze(1), source)
-        return actions.squeeze(1).cpu()
+        """The runs' evaluation actions [K, N, A] at their observations [K, N, obs] (N envs
+        each) in one batched call (`FusedUpdate.deterministic_actions`; the weights are the
+        ensemble's, which `sync` writes into the torchrl actors)."""
+        return self.fused.deterministic_actions(observation.to(self.device), source).cpu()
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         total = None

@@ -1,9 +1,11 @@
 """A base transform that edits the MuJoCo model of the gymnasium env it wraps.
 
-The edit is applied in `_reset_env_preprocess`, i.e. before the base env resets, and re-applied
-only when the wrapped env holds a model it has not edited yet, so it survives every reset.
-A transform on a batched env cannot reach its workers' models: put it inside the `EnvCreator`
-of each worker (`aptrl_torchrl.make_env` does so).
+`aptrl_torchrl.make_env` applies the edit when it builds the env; otherwise it is applied in
+`_reset_env_preprocess`, i.e. before the base env resets. It is re-applied only to a model it
+has not edited yet, so it survives every reset and a step does no work for it. Over a
+torchrl `GymWrapper` of a gymnasium vector env (`make_env(..., num_envs=N)`) the edit applies
+to every sub-env's model. A transform on a torchrl batched env (`SerialEnv`, `ParallelEnv`)
+cannot reach its workers' models: put it inside each worker's env.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ class MujocoModelTransform(Transform):
 
     def __init__(self) -> None:
         super().__init__(in_keys=[], out_keys=[])
-        self._edited_model_id: int | None = None
+        self._edited_model_ids: set[int] = set()
 
     def edit(self, mujoco_env: Any) -> None:
         raise NotImplementedError
@@ -30,26 +32,34 @@ class MujocoModelTransform(Transform):
         override it; `make_env` calls it when it builds the env)."""
 
     @property
-    def mujoco_env(self) -> Any:
-        """The unwrapped gymnasium MuJoCo env under the parent TransformedEnv."""
+    def mujoco_envs(self) -> list[Any]:
+        """The unwrapped gymnasium MuJoCo envs under the parent TransformedEnv: one for a
+        `GymEnv`, each sub-env's for a `GymWrapper` of a gymnasium vector env."""
         parent = self.parent
         if parent is None:
             raise RuntimeError(f"{type(self).__name__} must be attached to a TransformedEnv.")
         base = parent.base_env
         gym_env = getattr(base, "_env", None)
-        unwrapped = getattr(gym_env, "unwrapped", None)
-        if unwrapped is None or not hasattr(unwrapped, "model"):
+        envs = getattr(gym_env, "envs", [gym_env])  # a gymnasium SyncVectorEnv's sub-envs
+        unwrapped = [getattr(env, "unwrapped", None) for env in envs]
+        if not all(hasattr(env, "model") for env in unwrapped):
             raise TypeError(
-                f"{type(self).__name__} needs a GymEnv wrapping a MuJoCo env; got {type(base)}."
+                f"{type(self).__name__} needs a GymEnv wrapping a MuJoCo env (or a synchronous "
+                f"vector env of them); got {type(base)}."
             )
         return unwrapped
 
+    @property
+    def mujoco_env(self) -> Any:
+        """The (first) unwrapped gymnasium MuJoCo env under the parent TransformedEnv."""
+        return self.mujoco_envs[0]
+
     def apply(self) -> None:
-        """Edit the wrapped model now, once per model object."""
-        mujoco_env = self.mujoco_env
-        if self._edited_model_id != id(mujoco_env.model):
-            self.edit(mujoco_env)
-            self._edited_model_id = id(mujoco_env.model)
+        """Edit the wrapped models now, once per model object."""
+        for mujoco_env in self.mujoco_envs:
+            if id(mujoco_env.model) not in self._edited_model_ids:
+                self.edit(mujoco_env)
+                self._edited_model_ids.add(id(mujoco_env.model))
 
     def _reset_env_preprocess(self, tensordict: TensorDictBase | None) -> TensorDictBase | None:
         self.apply()

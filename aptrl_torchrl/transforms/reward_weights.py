@@ -12,9 +12,11 @@ from torchrl.envs.gym_like import default_info_dict_reader
 
 
 def read_reward_terms(env: GymEnv, terms: list[str]) -> GymEnv:
-    """Make `env` copy the info dict's reward terms (``reward_forward``, ...) into its output."""
+    """Make `env` copy the info dict's reward terms (``reward_forward``, ...) into its output
+    (one per sub-env for a batched env)."""
     keys = [f"reward_{t}" for t in terms]
-    spec = {key: Unbounded(shape=(), dtype=torch.float64) for key in keys}  # as gymnasium gives
+    shape = env.batch_size  # as gymnasium gives: float64, one value per (sub-)env
+    spec = {key: Unbounded(shape=shape, dtype=torch.float64) for key in keys}
     env.set_info_dict_reader(default_info_dict_reader(keys, spec=spec))
     return env
 
