@@ -104,7 +104,7 @@ def main() -> None:
     torch.set_num_threads(args.threads)
     with tempfile.TemporaryDirectory() as tmp:
         runs = [
-            make_run("apt", seed, Path(tmp), "cpu", eval_episodes=args.episodes)
+            make_run("apt", seed, Path(tmp), "cpu", 10**9, args.episodes)
             for seed in range(args.runs)
         ]
         driver = Driver([make_updater(runs)], progress_bar=False)

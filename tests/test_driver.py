@@ -67,6 +67,7 @@ def test_a_run_next_to_another_equals_the_run_alone(tmp_path, fast):
     assert [r["frames"] for r in paired.rows] == [r["frames"] for r in single.rows]
     assert [r["frames"] for r in paired.rows] == [0, 100, 200, 250]
     assert paired.rows[0]["eval_return"] == single.rows[0]["eval_return"]
+    assert {"env", "update", "eval"} <= set(paired.summary["driver_seconds"])
     for folder in (tmp_path / "pair", tmp_path / "pair" / "seed0", tmp_path / "alone"):
         assert (folder / "curves.png").stat().st_size > 1000  # each run's and the seeds' figure
     # The same run up to float rounding (ensembles of other sizes round some ops differently,
@@ -188,7 +189,9 @@ def test_apt_warm_up_acts_with_the_source_first(tmp_path, fast):
     source = constant_source(tmp_path / "source.pt")
     env = make_env(TASK, seed=0)
     loss, actor = build_apt_loss(env, source, SAC, sync_source=False)
-    run_settings = settings(0, total_frames=100, source_frames=50)
+    run_settings = replace(
+        settings(0, total_frames=150, source_frames=50), optim=OptimSettings(utd=0)
+    )
     run = Run(run_settings, tmp_path / "run", loss, actor, env=env)
     Driver([make_updater([run], fast)], progress_bar=False).train()
     actions = run.buffer.storage._storage["action"][:100]

@@ -202,7 +202,7 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
     """SIGKILL after a few evaluations, then `resume=<folder>`: the eval curve equals the
     uninterrupted run's (bit for bit eager; within float rounding fused), with no row lost or
     repeated."""
-    options = [*TINY, "collector.total_frames=1050", f"fast={str(fast).lower()}", "seeds=[0,1]"]
+    options = [*TINY, "collector.total_frames=750", f"fast={str(fast).lower()}", "seeds=[0,1]"]
     script = [sys.executable, str(ROOT / "trainers" / "sac.py"), *options]
     straight, killed = tmp_path / "straight", tmp_path / "killed"
     subprocess.run(
@@ -215,11 +215,11 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
         stderr=subprocess.PIPE,
     )
     deadline = time.monotonic() + 240
-    while len(metrics_rows(killed / "seed1")) < 4 and time.monotonic() < deadline:
+    while len(metrics_rows(killed / "seed1")) < 3 and time.monotonic() < deadline:
         time.sleep(0.05)
     process.kill()  # SIGKILL: no handler, no final write
     process.communicate(timeout=60)
-    assert len(metrics_rows(killed / "seed1")) < 8  # it really stopped early
+    assert len(metrics_rows(killed / "seed1")) < 6  # it really stopped early (6 rows at the end)
     done = subprocess.run(
         [*script[:2], f"resume={killed}"], cwd=ROOT, capture_output=True, text=True, timeout=300
     )

@@ -119,7 +119,9 @@ def result_files(root: Path) -> dict[str, object]:
                 ]
         elif path.name == "summary.json":
             summary = json.loads(path.read_text())
-            files[key] = {k: v for k, v in summary.items() if k != "wall_time_s"}
+            files[key] = {
+                k: v for k, v in summary.items() if k not in ("wall_time_s", "driver_seconds")
+            }
         else:
             files[key] = path.read_text()
     return files

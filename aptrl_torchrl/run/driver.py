@@ -105,7 +105,8 @@ class Driver:
     `timings` accumulates seconds spent collecting (`env`: env steps and acting), in the replay
     buffers (`buffer`), in the updates (`update`), in evaluations (`eval`) and in writing the
     resume file (`resume`: at every evaluation when `resume_file` is given, with
-    `resume_extra`, e.g. the launch config).
+    `resume_extra`, e.g. the launch config); each run's `summary.json` keeps them as
+    `driver_seconds` (of this process: a resumed job counts from its resume).
     """
 
     def __init__(
@@ -304,7 +305,7 @@ class Driver:
             wall = time.perf_counter() - clock
             reason = f"{type(error).__name__}: {error}"
             for run in self.runs:
-                run.finish(wall, "failed", reason, self._tau_summary(run))
+                run.finish(wall, "failed", reason, self._summary_extra(run))
             self._close()
             self.draw_curves()
             raise
@@ -347,7 +348,7 @@ class Driver:
         else:
             for updater in self.updaters:
                 updater.sync()
-        results = [run.finish(wall, status, reason, self._tau_summary(run)) for run in self.runs]
+        results = [run.finish(wall, status, reason, self._summary_extra(run)) for run in self.runs]
         self._close()
         self.draw_curves()
         return results
@@ -374,8 +375,12 @@ class Driver:
         except Exception as error:  # a figure is never worth a run
             warnings.warn(f"curves.png not drawn: {error}", stacklevel=2)
 
-    def _tau_summary(self, run: Run) -> dict[str, float]:
-        extra: dict[str, float] = {}
+    def _summary_extra(self, run: Run) -> dict[str, Any]:
+        """The run's tau summary, and the driver's `timings` (shared by all its runs) as
+        `driver_seconds`, where a job's time went."""
+        extra: dict[str, Any] = {
+            "driver_seconds": {k: round(v, 2) for k, v in self.timings.items()}
+        }
         for hook in self.relative_transfer:
             if hook.run is run:
                 extra.update(hook.summary())
