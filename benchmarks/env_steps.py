@@ -34,12 +34,18 @@ from aptrl_torchrl.tasks import HALFCHEETAH_DAMPING, HALFCHEETAH_JOINTS, vectori
 TASK = "halfcheetah/damping/T1"
 
 
+def plain_env() -> gym.Env:
+    """`gym.make("HalfCheetah-v5")` with damping T1 set on its model: no torchrl at all."""
+    env = gym.make("HalfCheetah-v5")
+    model = env.unwrapped.model
+    for joint, damping in zip(HALFCHEETAH_JOINTS, HALFCHEETAH_DAMPING["T1"], strict=True):
+        model.dof_damping[model.jnt_dofadr[model.joint(joint).id]] = damping
+    return env
+
+
 def plain_stepper(n: int) -> Callable[[int], None]:
-    envs = [gym.make("HalfCheetah-v5") for _ in range(n)]
+    envs = [plain_env() for _ in range(n)]
     for seed, env in enumerate(envs):
-        model = env.unwrapped.model
-        for joint, damping in zip(HALFCHEETAH_JOINTS, HALFCHEETAH_DAMPING["T1"], strict=True):
-            model.dof_damping[model.jnt_dofadr[model.joint(joint).id]] = damping
         env.reset(seed=seed)
     action = np.zeros(envs[0].action_space.shape, dtype=np.float32)
 

@@ -6,8 +6,9 @@ K APT-RL runs (HalfCheetah damping T1, the paper's 200x4 networks, the shipped s
 `FusedUpdater`: an evaluation steps 2K policies (K target actors, K sources) for `--episodes`
 deterministic 1000-step episodes each. Variants, alternating `--rounds` times in one process:
 
-* ``plain gymnasium``: one policy-episode in a plain gymnasium loop (`gym.make`, the task's
-  damping set on the model) with a plain torch actor of the same size: the reference cost;
+* ``plain gymnasium``: one policy-episode in a plain gymnasium loop (`env_steps.plain_env`:
+  `gym.make`, the task's damping set on the model) with a plain torch actor of the same
+  size: the reference cost;
 * ``serial (before)``: the previous evaluation: a torchrl `SerialEnv` of 2K sub-envs, the
   episodes one after another, the ensemble acting for all 2K policies at each step;
 * ``vector (now)``: `Driver.evaluate_groups`: all 2K x episodes episodes in one gymnasium
@@ -29,13 +30,14 @@ from pathlib import Path
 
 import gymnasium as gym
 import torch
+from env_steps import plain_env
 from loop import TASK, make_run
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from aptrl_torchrl import make_env
 from aptrl_torchrl.run import Driver, make_updater
 from aptrl_torchrl.run.driver import batched
-from aptrl_torchrl.tasks import HALFCHEETAH_DAMPING
+from aptrl_torchrl.run.evaluation import evaluate_policies
 
 
 def timed(function) -> float:
@@ -109,24 +111,15 @@ def main() -> None:
         ]
         driver = Driver([make_updater(runs)], progress_bar=False)
         policies = len(driver.evaluated)
-        ((rows, vector_env),) = driver.eval_groups
+        ((_, vector_env),) = driver.eval_groups
         serial_envs = [make_env(TASK) for _ in range(policies)]
-        raw_env = gym.make("HalfCheetah-v5")
-        model = raw_env.unwrapped.model
-        for joint, damping in zip(
-            ("bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"),
-            HALFCHEETAH_DAMPING["T1"],
-            strict=True,
-        ):
-            model.dof_damping[model.jnt_dofadr[model.joint(joint).id]] = damping
+        raw_env = plain_env()
         spec = runs[0].env
         actor = plain_actor(
             spec.observation_spec["observation"].shape[-1], spec.action_spec.shape[-1]
         )
         fixed = torch.zeros(policies, args.episodes, spec.action_spec.shape[-1])
         s = runs[0].settings.eval
-        from aptrl_torchrl.run.evaluation import evaluate_policies
-
         variants = {
             "plain gymnasium": (1, lambda: plain_episode(raw_env, actor, 1000)),
             "vector (now)": (policies * args.episodes, driver.evaluate_groups),

@@ -236,8 +236,8 @@ class Driver:
         for updater in self.updaters:
             updater.sync()
         by_run: dict[int, dict[str, torch.Tensor]] = {}
-        for rows, returns in zip(self.eval_groups, self.evaluate_groups(), strict=True):
-            for row, row_returns in zip(rows[0], returns, strict=True):
+        for (rows, _), returns in zip(self.eval_groups, self.evaluate_groups(), strict=True):
+            for row, row_returns in zip(rows, returns, strict=True):
                 run, name = self.evaluated[row]
                 by_run.setdefault(id(run), {})[name] = row_returns
         for run in self.runs:
@@ -250,14 +250,14 @@ class Driver:
             resume.save(self, self.resume_file, self.resume_extra)
             self.timings["resume"] += time.perf_counter() - clock
 
-    def evaluate_groups(self, ensemble: bool = True) -> list[torch.Tensor]:
-        """Each task group's deterministic returns [rows, episodes] (`eval_groups`); with
-        `ensemble`, fused updaters act through their ensemble (`_batched_actions`)."""
+    def evaluate_groups(self) -> list[torch.Tensor]:
+        """Each task group's deterministic returns [rows, episodes] (`eval_groups`), fused
+        updaters acting through their ensemble (`_batched_actions`)."""
         s = self.runs[0].settings.eval
         out = []
         for rows, env in self.eval_groups:
             policies = [getattr(self.evaluated[r][0].evaluator, self.evaluated[r][1]) for r in rows]
-            groups = self._batched_actions(rows) if ensemble else []
+            groups = self._batched_actions(rows)
             out.append(evaluate_policies(env, policies, s.episodes, s.seed, s.max_steps, groups))
         return out
 
