@@ -107,6 +107,73 @@ def test_beta_against_known_critic(mode_actions, form, reduction):
     assert beta.std() > 0 or reduction == "batch"
 
 
+def set_linear_critic(params, w: torch.Tensor, offsets) -> None:
+    """Twin critic parameters (of `make_critic(hidden=())`) set to Q_k(s, a) = w . a + offsets[k]."""
+    weight_key = next(k for k in params.keys(True, True) if k[-1] == "weight")
+    bias_key = next(k for k in params.keys(True, True) if k[-1] == "bias")
+    with torch.no_grad():
+        params[weight_key].zero_()
+        params[weight_key][..., OBS:] = w
+        params[bias_key].copy_(torch.tensor(offsets, dtype=torch.float32).view(2, 1))
+
+
+def worth_loss(w_target, w_source, source_offsets, **options) -> APTLoss:
+    """`known_loss` with advantage="worth" and the source's own critic Q_S(s, a) = w_source . a
+    + source_offsets[k] (target critic: offsets 0.5, -0.25)."""
+    loss = known_loss(
+        w_target,
+        advantage="worth",
+        source_critic="own",
+        source_qvalue_network=make_critic(OBS, ACT, hidden=()),
+        **options,
+    )
+    set_linear_critic(loss.source_qvalue_network_params, w_source, source_offsets)
+    return loss
+
+
+@pytest.mark.parametrize("reduction", ["batch", "sample"])
+def test_worth_beta_against_known_critics(mode_actions, reduction):
+    """A_S - A_T = (1 - gamma) ([Q_S(a_mu) - alpha log mu] - [Q(a_pi) - alpha log pi]), each
+    actor under its own critic."""
+    w_target, w_source = torch.tensor([0.7, -1.3]), torch.tensor([-0.4, 2.0])
+    loss = worth_loss(w_target, w_source, (30.0, 20.0), beta_reduction=reduction)
+    batch = random_batch(64)
+    out = loss(batch.clone())
+    a_pi, a_mu = modes(loss, batch["observation"])
+    value_target = a_pi @ w_target - 0.25 - ALPHA * a_pi.sum(-1)  # log p(a|s) = sum(a) here
+    value_source = a_mu @ w_source + 20.0 - ALPHA * a_mu.sum(-1)
+    gap = 0.01 * (value_source - value_target)
+    beta = torch.exp(gap.mean()).expand(64) if reduction == "batch" else torch.exp(gap)
+    torch.testing.assert_close(out["advantage_source"], 0.01 * value_source.mean())
+    torch.testing.assert_close(out["advantage_target"], 0.01 * value_target.mean())
+    torch.testing.assert_close(out["beta"], beta.mean())
+
+
+@pytest.mark.parametrize("offset, above_one", [(150.0, True), (-150.0, False)])
+def test_worth_beta_is_above_one_exactly_where_the_source_is_worth_more(
+    mode_actions, offset, above_one
+):
+    """The target actor sits at its own critic's optimum, where the soft form's gap is < 0
+    whatever the source is worth (docs/design.md section 11); the worth form follows the
+    source's own value: beta > 1 when it is worth more, < 1 when it is worth less."""
+    w = torch.tensor([1.0, 1.0])
+    loss = worth_loss(w, torch.zeros(ACT), (offset, offset))
+    soft = known_loss(w, advantage="soft")
+    for candidate in (loss, soft):  # pi at Q's optimum a = (1, 1); mu elsewhere
+        with torch.no_grad():
+            for params, bias in (
+                (candidate.actor_network_params, 5.0),
+                (candidate.source_actor_network_params, -0.5),
+            ):
+                flat = {k[-1]: v for k, v in params.items(True, True)}
+                flat["weight"].zero_()
+                flat["bias"][:ACT] = bias
+    batch = random_batch(32)
+    worth_beta, soft_beta = loss(batch.clone())["beta"], soft(batch.clone())["beta"]
+    assert soft_beta < 1.0
+    assert (worth_beta > 1.0) == above_one and (worth_beta < 1.0) != above_one
+
+
 def test_sample_reduction_weights_each_cross_entropy(mode_actions):
     w = torch.tensor([2.0, 1.0])
     loss = known_loss(w, advantage="q", beta_reduction="sample")
@@ -308,6 +375,7 @@ def test_set_keys_reaches_both_actors():
         {"source_critic": "theirs"},
         {"beta_max": 0.0},
         {"source_critic": "own"},
+        {"advantage": "worth", "source_critic": "shared"},
     ],
 )
 def test_bad_options_raise(options):

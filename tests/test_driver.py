@@ -255,3 +255,58 @@ def test_runs_train_on_cuda(tmp_path, fast):
     assert all(r.summary["updates"] == 200 for r in results)
     assert next(runs[0].loss.parameters()).device.type == "cuda"
     assert all(torch.isfinite(torch.tensor(r.rows[-1]["eval_return"])) for r in results)
+
+
+def worth_run(folder: Path, source: Path, **collect) -> Run:
+    """An APT-RL run that chooses its behaviour and deployed policy by worth."""
+    env = make_env(TASK, seed=0)
+    torch.manual_seed(0)
+    loss, actor = build_apt_loss(env, source, SAC)
+    run_settings = replace(
+        settings(0, total_frames=150, behaviour="worth", **collect), deploy="worth"
+    )
+    return Run(run_settings, folder, loss, actor, env=env, source_actor=loss.source_actor_network)
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_the_actor_worth_more_acts_from_the_start_of_an_episode(tmp_path, fast):
+    """`collector.behaviour="worth"`: at an episode's start the source acts if A_S - A_T > 0;
+    the choice holds until the next episode starts."""
+    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
+    updater = make_updater([run], fast)
+    run.frames = 1000  # after the warm-up
+    state = run.env.reset().unsqueeze(0)
+
+    def acts_as_source(is_init: bool, worth: float) -> bool:
+        run.source_worth = worth
+        state["is_init"] = torch.full_like(state["done"], is_init)
+        action = updater.act(state.clone())["action"]
+        return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
+
+    assert acts_as_source(True, 1.0)
+    assert acts_as_source(False, -1.0)  # the episode goes on with the source
+    assert not acts_as_source(True, -1.0)
+    assert not acts_as_source(False, 1.0)
+    assert run.acted == {"frames": 4, "source": 2}
+
+
+def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
+    """`deploy="worth"`: eval_return and the checkpoint are the source's while A_S - A_T > 0
+    (and before any update), the target actor's otherwise; both returns are logged."""
+    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
+    target, source = torch.tensor([1.0, 3.0]), torch.tensor([10.0, 30.0])
+    for worth, deployed in ((None, source), (0.5, source), (-0.5, target)):
+        run.source_worth = worth
+        row = run.evaluate(target, source)
+        assert row["eval_return"] == deployed.mean().item()
+        assert (row["target_eval_return"], row["source_eval_return"]) == (2.0, 20.0)
+        assert row["deployed_source"] == float(deployed is source)
+        checkpoint = torch.load(run.folder / "checkpoint.pt", weights_only=False)
+        saved = load_source(run.folder / "checkpoint.pt")[0]
+        assert checkpoint["metadata"]["deployed"] == ("source" if deployed is source else "target")
+        obs = torch.randn(3, run.env.observation_spec["observation"].shape[-1])
+        expected = run.source_actor if deployed is source else run.actor
+        with torch.no_grad():
+            torch.testing.assert_close(saved.module[0](obs), expected.module[0](obs))
+    with pytest.raises(ValueError, match="no source actor"):
+        sac_run(tmp_path / "sac", 0, behaviour="worth")

@@ -118,6 +118,8 @@ OPTIONS = [
     {"source_critic": "shared"},
     {"advantage": "q"},
     {"advantage": "authors"},
+    {"advantage": "worth"},
+    {"advantage": "worth", "beta_reduction": "sample"},
     {"j2": "bce"},
     {"beta_grad": True},
     {"beta_grad": True, "source_critic": "shared", "advantage": "q"},

@@ -73,7 +73,7 @@ def validate(cfg: DictConfig, algorithm: str = "sac") -> None:
     get_task(cfg.task)
     eval_settings(cfg)
     if "optim" in cfg and "utd" in cfg.optim:  # the off-policy scripts
-        run_settings(cfg, seeds_of(cfg)[0], algorithm)
+        run_settings(cfg, seeds_of(cfg)[0], algorithm, actor_choice=algorithm == "apt")
         sac_settings(cfg)
     if cfg.get("source") is not None or algorithm in ("apt", "finetune", "zeroshot", "repaint"):
         path = source_path(cfg)
@@ -250,10 +250,16 @@ def source_frames(collector: DictConfig) -> int:
 
 
 def run_settings(
-    cfg: DictConfig, seed: int, algorithm: str, tracked: Sequence[str] = ()
+    cfg: DictConfig,
+    seed: int,
+    algorithm: str,
+    tracked: Sequence[str] = (),
+    actor_choice: bool = False,
 ) -> RunSettings:
-    """The off-policy scripts' `RunSettings` for one seed."""
+    """The off-policy scripts' `RunSettings` for one seed; `actor_choice`: an APT-RL run, which
+    takes `collector.behaviour` and `deploy` (its scratch sibling keeps the target actor)."""
     optim = cfg.optim
+    behaviour = cfg.collector.get("behaviour", "target") if actor_choice else "target"
     return RunSettings(
         task=cfg.task,
         seed=seed,
@@ -265,6 +271,7 @@ def run_settings(
             init_random_frames=cfg.collector.init_random_frames,
             learning_starts=cfg.collector.get("learning_starts"),
             source_frames=source_frames(cfg.collector),
+            behaviour=behaviour,
         ),
         optim=OptimSettings(
             lr=optim.lr,
@@ -279,6 +286,7 @@ def run_settings(
         eval=eval_settings(cfg),
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
         tracked=tuple(tracked),
+        deploy=cfg.get("deploy", "target") if actor_choice else "target",
     )
 
 
@@ -372,7 +380,7 @@ def build_runs(
         folders = [run.folder / "scratch" for run in siblings_of]
     runs = []
     for seed, folder in zip(seeds, folders, strict=True):
-        settings = run_settings(cfg, seed, algorithm, tracked)
+        settings = run_settings(cfg, seed, algorithm, tracked, actor_choice=source_eval)
         folder.mkdir(parents=True, exist_ok=True)
         config = OmegaConf.to_container(cfg, resolve=True)
         config.update(seed=seed, seeds=None)

@@ -15,7 +15,7 @@ import pandas as pd
 from scipy import stats
 
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
-from aptrl_torchrl.analysis.statistics import Estimate, contrast_band, difference_band
+from aptrl_torchrl.analysis.statistics import REPS, Estimate, contrast_band, difference_band
 
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
 
@@ -137,7 +137,7 @@ def tau_gap(
     results: ExperimentResults,
     first: str,
     second: str,
-    reps: int = 2000,
+    reps: int = REPS,
     seed: int = 0,
     apt: str = "apt",
 ) -> Estimate:

@@ -9,6 +9,7 @@ by the report, not here.
 
 from __future__ import annotations
 
+import os
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -16,7 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from rliable import library, metrics
 
-REPS = 2000
+# bootstrap resamples of every interval; APTRL_BOOTSTRAP_REPS overrides it (the tests use 200)
+REPS = int(os.environ.get("APTRL_BOOTSTRAP_REPS", "2000"))
 
 
 def ci_method(reps: int = REPS) -> str:

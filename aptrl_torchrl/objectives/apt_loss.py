@@ -16,7 +16,9 @@ path (`FusedUpdate`) calls too. The paper's text and the authors' public code
 option                 default                             alternatives
 =====================  ==================================  ==================================
 ``advantage``          ``"soft"``: Algorithm 1's eq.        ``"q"``: eq. `eq:adv_old`;
-                       `eq:adv` (paper)                     ``"authors"``: the authors' code
+                       `eq:adv` (paper)                     ``"authors"``: the authors' code;
+                                                            ``"worth"``: each policy's soft
+                                                            value under its own critic
 ``j2``                 ``"cross_entropy"``: -log pi(a_mu)   ``"bce"``: the authors' code
                        (paper)
 ``beta_reduction``     ``"batch"``: one beta per step       ``"sample"``: a weight per sample
@@ -93,8 +95,10 @@ class APTLoss(SACLoss):
             fixed beta (the paper's ablation, Fig. `fig:ablationstudy`). ``beta=0.0`` with
             ``sync_source=False`` gives exactly SAC's losses and gradients.
         advantage: how A_S - A_T is measured (`functional.advantages`): ``"soft"`` (default,
-            eq. `eq:adv`), ``"q"`` (eq. `eq:adv_old`) or ``"authors"`` (Q - (Q_target - alpha
-            log p), the authors' code).
+            eq. `eq:adv`), ``"q"`` (eq. `eq:adv_old`), ``"authors"`` (Q - (Q_target - alpha
+            log p), the authors' code) or ``"worth"`` ((1 - gamma) times the source's soft value
+            under its own critic minus the target actor's under the target critic: beta > 1
+            where the source is worth more on the target; needs ``source_critic="own"``).
         j2: ``"cross_entropy"`` (default): J2 = E_mu[-log pi(a_mu|s)], the paper's;
             ``"bce"``: BCE(sigmoid(a_pi), a_mu) on reparametrised samples, the authors' code.
         beta_reduction: ``"batch"``: one beta per gradient step, exp of the batch mean of
@@ -179,6 +183,11 @@ class APTLoss(SACLoss):
         if source_update_start < 0:
             raise ValueError(f"source_update_start must be >= 0, got {source_update_start}.")
         own = sync_source and source_critic == "own"
+        if advantage == "worth" and (not own or beta_grad):
+            raise ValueError(
+                "advantage='worth' measures the source under its own critic: it needs "
+                "sync_source=True and source_critic='own', and beta_grad=False."
+            )
         if own and source_qvalue_network is None:
             raise ValueError(
                 "source_critic='own' trains the source with its own pretrained critic: pass "
@@ -279,8 +288,16 @@ class APTLoss(SACLoss):
         loss = F.twin_critic_loss(pred, target, self.loss_function)
         return loss, (pred.detach() - target).abs().max(0)[0]
 
-    def _advantages(self, tensordict, pi: _Draw, mu: _Draw, q_pi: Tensor, q_mu: Tensor):
-        """(A_S, A_T) per sample; differentiable in phi only with `beta_grad`."""
+    def _advantages(
+        self, tensordict, pi: _Draw, mu: _Draw, q_pi: Tensor, q_mu: Tensor, q_mu_own: Tensor | None
+    ):
+        """(A_S, A_T) per sample; differentiable in phi only with `beta_grad`. `q_mu_own`:
+        the source's own critic at a_mu (the ``"worth"`` form's Q_S)."""
+        if self.transfer.advantage == "worth":
+            scale = 1.0 - float(self.value_estimator.gamma)
+            return F.advantages(
+                "worth", self._alpha, q_pi, pi.log_prob, q_mu_own, mu.log_prob, value_scale=scale
+            )
         beta_grad = self.transfer.beta_grad
         if beta_grad:  # own draws, so that the gradient of beta * J2 is unbiased
             pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
@@ -334,13 +351,14 @@ class APTLoss(SACLoss):
         )
         return both.unbind(0)
 
-    def _source_actor_loss(self, tensordict, mu: _Draw, q_mu_shared: Tensor) -> Tensor:
-        """J1(psi) per sample on the target batch, gated by `source_update_start`."""
-        if self.own_source_critic:
-            params = self.source_qvalue_network_params.detach()
-            q = self._min_q(tensordict, mu.action, params, self._vmap_source_qnetworkN0)
-        else:
-            q = q_mu_shared
+    def _own_q_mu(self, tensordict, mu: _Draw) -> Tensor:
+        """min Q_S(s, a_mu) of the source's own critic, its weights detached."""
+        params = self.source_qvalue_network_params.detach()
+        return self._min_q(tensordict, mu.action, params, self._vmap_source_qnetworkN0)
+
+    def _source_actor_loss(self, mu: _Draw, q: Tensor) -> Tensor:
+        """J1(psi) per sample on the target batch (`q`: the critic's Q(s, a_mu), the source's
+        own or the shared one), gated by `source_update_start`."""
         loss = F.sac_actor_loss(mu.log_prob, q, self._alpha)
         started = bool(self.num_updates >= self.source_update_start)
         return loss if started else loss * 0.0
@@ -373,8 +391,10 @@ class APTLoss(SACLoss):
                 self.log_alpha, pi.log_prob, self.target_entropy
             ).mean(),
         }
+        q_mu_own = self._own_q_mu(tensordict, mu) if self.own_source_critic else None
         if self.sync_source:
-            out["loss_source_actor"] = self._source_actor_loss(tensordict, mu, q_mu).mean()
+            q_source = q_mu_own if self.own_source_critic else q_mu
+            out["loss_source_actor"] = self._source_actor_loss(mu, q_source).mean()
         if self.own_source_critic:
             out["loss_source_qvalue"], _ = self._critic_loss(
                 tensordict,
@@ -384,7 +404,9 @@ class APTLoss(SACLoss):
                 self.target_source_qvalue_network_params,
                 self._vmap_source_qnetworkN0,
             )
-        advantage_source, advantage_target = self._advantages(tensordict, pi, mu, q_pi, q_mu)
+        advantage_source, advantage_target = self._advantages(
+            tensordict, pi, mu, q_pi, q_mu, q_mu_own
+        )
         beta, cross_entropy = F.transfer_term(
             self.transfer,
             advantage_source,

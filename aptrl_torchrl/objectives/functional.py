@@ -24,7 +24,7 @@ LOG_2 = math.log(2.0)
 # SafeTanh's clamp of tanh inside (-1, 1) (torchrl's TanhNormal samples)
 ACTION_EPS = torch.finfo(torch.float32).resolution
 
-ADVANTAGE_FORMS = ("soft", "q", "authors")
+ADVANTAGE_FORMS = ("soft", "q", "authors", "worth")
 J2_FORMS = ("cross_entropy", "bce")
 BETA_REDUCTIONS = ("batch", "sample")
 
@@ -115,6 +115,7 @@ def advantages(
     target_q_pi: Tensor | None = None,
     target_q_mu: Tensor | None = None,
     differentiable: bool = False,
+    value_scale: float = 1.0,
 ) -> tuple[Tensor, Tensor]:
     """(A_S, A_T): the advantages of the source's action a_mu ~ mu and the target's a_pi ~ pi.
 
@@ -125,6 +126,15 @@ def advantages(
     * ``"authors"`` (the authors' public code, `compute_advantage`): A(a) = Q(s, a) -
       (Q_target(s, a) - alpha log p(a|s)) with the target critic's Q_target; the entropy
       term has the opposite sign to ``"soft"``, so a confident source raises beta.
+
+    * ``"worth"`` (this library's, measured in docs/design.md section 13): what each policy is
+      worth on the target, each under the critic that evaluates it, in reward per step:
+      A_S = (1 - gamma) [Q_S(s, a_mu) - alpha log mu(a_mu|s)] with the source's own critic
+      Q_S (trained on target data with mu's next actions), A_T = (1 - gamma) [Q(s, a_pi) -
+      alpha log pi(a_pi|s)] with the target critic. A_S - A_T estimates V^mu(s) - V^pi(s),
+      so beta > 1 exactly where following the source is worth more, and it does not fall
+      merely because pi has caught up with its own critic. The caller passes Q_S(s, a_mu)
+      as `q_mu` and (1 - gamma) as `value_scale`.
 
     log_mu is the source's log-prob of its own action. The source's side is detached; the
     target's too, unless `differentiable` (the authors' gradient through beta into phi).
@@ -138,6 +148,8 @@ def advantages(
             raise ValueError("advantage='authors' needs the target critic's values.")
         return q_mu - (target_q_mu - alpha * log_mu), q_pi - (target_q_pi - alpha * log_pi)
     value = soft_state_value(q_pi, log_pi, alpha)
+    if form == "worth":
+        return value_scale * soft_state_value(q_mu, log_mu, alpha), value_scale * value
     if form == "soft":
         return soft_state_value(q_mu, log_mu, alpha) - value, soft_state_value(
             q_pi, log_pi, alpha

@@ -113,10 +113,12 @@ def evaluate_policies(
 class Evaluator:
     """Evaluates a policy (and a `source_policy`, APT-RL's mu_psi) and appends a row to `table`.
 
-    Each row holds frames, updates, wall time, the eval return's mean and std, with a source
-    its return `source_eval_return` on the same episodes, and the `extra` scalars given (e.g.
-    the mean beta since the last eval). A source whose return falls below half its first value
-    raises a `SourceErosionWarning` once.
+    Each row holds frames, updates, wall time, the eval return's mean and std, and the `extra`
+    scalars given (e.g. the mean beta since the last eval). With a source (APT-RL), also
+    `target_eval_return` (the target actor), `source_eval_return` (mu_psi, on the same
+    episodes) and `deployed_source` (1: the source is the deployed policy, whose return is
+    `eval_return`). A source whose return falls below half its first value raises a
+    `SourceErosionWarning` once.
     """
 
     def __init__(
@@ -146,21 +148,24 @@ class Evaluator:
         extra: dict[str, float] | None = None,
         returns: torch.Tensor | None = None,
         source_returns: torch.Tensor | None = None,
+        deploy_source: bool = False,
     ) -> dict[str, float]:
         """A row at `frames`; `returns` (and `source_returns`) are the episodes' returns when
-        they were computed elsewhere (the `Driver` evaluates all runs together)."""
+        they were computed elsewhere (the `Driver` evaluates all runs together);
+        `deploy_source`: the source is the deployed policy."""
         returns = self.returns(self.policy) if returns is None else returns
-        row = {
-            "frames": frames,
-            "updates": updates,
-            "wall_time": time.perf_counter() - self.start,
-            "eval_return": returns.mean().item(),
-            "eval_return_std": returns.std().item() if len(returns) > 1 else 0.0,
-        }
+        row = {"frames": frames, "updates": updates, "wall_time": time.perf_counter() - self.start}
+        deployed = returns
         if self.source_policy is not None:
             if source_returns is None:
                 source_returns = self.returns(self.source_policy)
+            deployed = source_returns if deploy_source else returns
+        row["eval_return"] = deployed.mean().item()
+        row["eval_return_std"] = deployed.std().item() if len(deployed) > 1 else 0.0
+        if self.source_policy is not None:
+            row["target_eval_return"] = returns.mean().item()
             row["source_eval_return"] = source_returns.mean().item()
+            row["deployed_source"] = float(deploy_source)
             self._check_erosion(row)
         row.update(extra or {})
         self.table.append(row)

@@ -407,17 +407,14 @@ class FusedUpdate(nn.Module):
         k, obs = self.k, batch["observation"]
         actions, log_probs, locs, scales = sample
         out = {}
+        q_source = q[1]  # the critic J1(psi) uses: the source's own, or the shared one
         if self.own_source_critic:
             out["loss_source_qvalue"] = self._critic_loss(
                 batch, alpha, self.source, self.source_critic, self.target_source_critic, draw()
             )
+            q_source = self._actor_side_q(obs, actions[k:], self.source_critic)[0]
         if self.sync_source:
-            a_mu, log_mu = actions[k:], log_probs[k:]
-            if self.own_source_critic:
-                q_source = self._actor_side_q(obs, a_mu, self.source_critic)[0]
-            else:
-                q_source = q[1]
-            loss = F.sac_actor_loss(log_mu, q_source, alpha).mean(-1)
+            loss = F.sac_actor_loss(log_probs[k:], q_source, alpha).mean(-1)
             started = self.num_updates >= self.source_update_start
             out["loss_source_actor"] = loss if started else loss * 0.0
 
@@ -430,19 +427,19 @@ class FusedUpdate(nn.Module):
                 adv_locs, adv_scales, torch.cat([draw(), draw()]), self.centre, self.half_range
             )
             adv_q = self._actor_side_q(obs, adv_actions, self.critic)
-        with torch.set_grad_enabled(options.beta_grad and torch.is_grad_enabled()):
-            target_q = (None, None)
-            if options.advantage == "authors":
-                target_q = self._actor_side_q(obs, adv_actions, self.target_critic).unbind(0)
+        if options.advantage == "worth":  # each actor under its own critic
             advantage_source, advantage_target = F.advantages(
-                options.advantage,
+                "worth",
                 alpha,
-                adv_q[0],
-                adv_log_probs[:k],
-                adv_q[1],
-                adv_log_probs[k:],
-                *target_q,
-                differentiable=options.beta_grad,
+                q[0],
+                log_probs[:k],
+                q_source,
+                log_probs[k:],
+                value_scale=1.0 - self.gamma,
+            )
+        else:
+            advantage_source, advantage_target = self._advantages(
+                options, obs, alpha, adv_actions, adv_log_probs, adv_q
             )
         beta, cross_entropy = F.transfer_term(
             options,
@@ -466,6 +463,25 @@ class FusedUpdate(nn.Module):
             cross_entropy=cross_entropy.detach().mean(-1),
         )
         return out
+
+    def _advantages(self, options, obs, alpha, actions, log_probs, q) -> tuple[Tensor, Tensor]:
+        """(A_S, A_T) [K, B] of the ``"soft"``, ``"q"`` and ``"authors"`` forms on the 2K
+        actors' draws, differentiable in phi only with `beta_grad`."""
+        k = self.k
+        with torch.set_grad_enabled(options.beta_grad and torch.is_grad_enabled()):
+            target_q = (None, None)
+            if options.advantage == "authors":
+                target_q = self._actor_side_q(obs, actions, self.target_critic).unbind(0)
+            return F.advantages(
+                options.advantage,
+                alpha,
+                q[0],
+                log_probs[:k],
+                q[1],
+                log_probs[k:],
+                *target_q,
+                differentiable=options.beta_grad,
+            )
 
     @torch.no_grad()
     def clip_per_run(self, max_norm: float) -> Tensor:

@@ -127,6 +127,16 @@ class Run:
         self.loss = loss.to(self.device)
         self.actor = actor.to(self.device)
         self.source_actor = None if source_actor is None else source_actor.to(self.device)
+        worth = [settings.collect.behaviour == "worth", settings.deploy == "worth"]
+        if any(worth) and source_actor is None:
+            raise ValueError(
+                "collector.behaviour='worth' and deploy='worth' choose between APT-RL's source "
+                f"and target actors: {settings.algorithm} has no source actor."
+            )
+        # A_S - A_T of the last update round (None before any): who acts, what is deployed
+        self.source_worth: float | None = None
+        self.acting_source = False
+        self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
@@ -161,6 +171,8 @@ class Run:
     def record_losses(self, losses: TensorDictBase, updates: int) -> None:
         """The mean loss outputs of `updates` updates; logged every `log.interval` frames."""
         self.updates += updates
+        if "advantage_source" in losses.keys():
+            self.source_worth = float(losses["advantage_source"] - losses["advantage_target"])
         self.losses.add(losses)
         self._logged.add(losses)
         if self.logger is not None and self.frames >= self._next_log:
@@ -169,6 +181,24 @@ class Run:
             self._next_log = (self.frames // self.settings.log.interval + 1) * (
                 self.settings.log.interval
             )
+
+    @property
+    def deploys_source(self) -> bool:
+        """`deploy="worth"`: the source while its worth is > 0, and before any update."""
+        if self.settings.deploy != "worth":
+            return False
+        return self.source_worth is None or self.source_worth > 0
+
+    def choose_behaviour(self) -> None:
+        """At an episode's start (`collector.behaviour="worth"`): the source acts if it is
+        worth more than the target actor, by the last update round's A_S - A_T."""
+        if self.settings.collect.behaviour == "worth":
+            self.acting_source = self.source_worth is not None and self.source_worth > 0
+
+    def count_acting(self) -> None:
+        """One frame after the warm-up, by the source or the target actor."""
+        self.acted["frames"] += 1
+        self.acted["source"] += int(self.acting_source)
 
     @property
     def eval_due(self) -> bool:
@@ -180,7 +210,12 @@ class Run:
         """Evaluate now (the torchrl modules must hold the latest weights), log, checkpoint;
         `returns`, `source_returns`: the episodes' returns, when already computed."""
         extra = self.losses.pop(self.settings.tracked)
-        row = self.evaluator.evaluate(self.frames, self.updates, extra, returns, source_returns)
+        if self.source_actor is not None:  # the share of frames the source acted
+            extra["source_acted"] = self.acted["source"] / max(self.acted["frames"], 1)
+            self.acted = {"frames": 0, "source": 0}
+        row = self.evaluator.evaluate(
+            self.frames, self.updates, extra, returns, source_returns, self.deploys_source
+        )
         interval = self.settings.eval.interval
         self.next_eval = (self.frames // interval + 1) * interval
         if self.logger is not None:
@@ -198,15 +233,26 @@ class Run:
         return self.evaluator.table.rows()
 
     def save_checkpoint(self, row: dict[str, float]) -> None:
-        hidden = actor_network_widths(self.actor)[1:-1]  # the actor's own (a source's may differ)
+        """The deployed policy (`deploy`) at `row`'s evaluation, with its critic."""
+        actor, critic, deployed = self.actor, self.critic_params, "target"
+        if row.get("deployed_source"):
+            actor, deployed = self.source_actor, "source"
+            critic = getattr(self.loss, "source_qvalue_network_params", None)
+        hidden = actor_network_widths(actor)[1:-1]  # the actor's own (a source's may differ)
         save_checkpoint(
             self.folder / "checkpoint.pt",
-            actor=self.actor,
-            qvalue_params=self.critic_params,
+            actor=actor,
+            qvalue_params=critic,
             env=self.env,
             task=self.settings.task,
             hidden=hidden,
-            metadata={"algorithm": self.algorithm, "seed": self.seed, **self.metadata, **row},
+            metadata={
+                "algorithm": self.algorithm,
+                "seed": self.seed,
+                "deployed": deployed,
+                **self.metadata,
+                **row,
+            },
         )
 
     def write_summary(self, summary: dict[str, Any]) -> None:
@@ -271,6 +317,11 @@ class Run:
             },
             # the loss means since the last evaluation and log (a stop between evaluations)
             "loss_means": {"eval": self.losses.state_dict(), "log": self._logged.state_dict()},
+            "actor_choice": {
+                "source_worth": self.source_worth,
+                "acting_source": self.acting_source,
+                "acted": dict(self.acted),
+            },
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -294,6 +345,10 @@ class Run:
         if "loss_means" in state:  # resume files written before it held none
             self.losses.load_state_dict(state["loss_means"]["eval"])
             self._logged.load_state_dict(state["loss_means"]["log"])
+        if "actor_choice" in state:
+            choice = state["actor_choice"]
+            self.source_worth, self.acting_source = choice["source_worth"], choice["acting_source"]
+            self.acted = dict(choice["acted"])
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

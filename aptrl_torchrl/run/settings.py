@@ -18,6 +18,15 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
         raise ValueError(f"{name} must be {bound}, got {value!r}.")
 
 
+# who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
+ACTOR_CHOICES = ("target", "worth")
+
+
+def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {choices}, got {value!r}.")
+
+
 @dataclass(frozen=True)
 class SACSettings:
     """The SAC-family objective: networks, discount, critic loss and temperature."""
@@ -74,15 +83,22 @@ class CollectSettings:
     """Frames: the budget, one batch between two update rounds, the warm-up, and the frame of
     the first update (`learning_starts`; None: the end of the warm-up). APT-RL acts with its
     source actor for the first `source_frames` frames of the warm-up, at random for the rest;
-    other learners act at random throughout it."""
+    other learners act at random throughout it.
+
+    `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
+    paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the
+    last update round's A_S - A_T was > 0 (the source is worth more), else pi_phi; so the
+    source's own updates see its own data (docs/design.md section 13)."""
 
     total_frames: int = 100_000
     frames_per_batch: int = 50
     init_random_frames: int = 5000
     learning_starts: int | None = None
     source_frames: int = 0
+    behaviour: str = "target"
 
     def __post_init__(self) -> None:
+        _choice("collector behaviour", self.behaviour, ACTOR_CHOICES)
         _positive("total_frames", self.total_frames)
         _positive("frames_per_batch", self.frames_per_batch)
         _positive("init_random_frames", self.init_random_frames, allow_zero=True)
@@ -135,6 +151,10 @@ class RunSettings:
     """Everything one run needs besides its loss: task, seed, device and the groups above.
 
     `tracked` names loss outputs averaged into each eval row (e.g. APT-RL's ``beta``).
+    `deploy`: the policy the run hands its user, evaluated as `eval_return` and saved in its
+    checkpoint. ``"target"``: the target actor. ``"worth"`` (APT-RL only): the source actor
+    while the last update round's A_S - A_T is > 0 (and before any update), else the target
+    actor: a choice from the critics, i.e. from training data, never from evaluations.
     """
 
     task: str
@@ -146,8 +166,10 @@ class RunSettings:
     eval: EvalSettings = field(default_factory=EvalSettings)
     log: LogSettings = field(default_factory=LogSettings)
     tracked: tuple[str, ...] = ()
+    deploy: str = "target"
 
     def __post_init__(self) -> None:
+        _choice("deploy", self.deploy, ACTOR_CHOICES)
         first = self.collect.first_update
         if self.updates_per_batch and self.collect.total_frames <= first:
             raise ValueError(

@@ -108,6 +108,17 @@ class _OffPolicy:
                     actions.append(source(td.to(run.device))["action"].cpu())
         return torch.stack(actions)
 
+    def choose_actors(self, tensordict: TensorDictBase) -> Tensor:
+        """After the warm-up: which runs' source actor acts this frame [K] (bool). Each run
+        chooses at its episodes' starts (`Run.choose_behaviour`, `collector.behaviour`); an
+        env without `is_init` (no `InitTracker`) chooses at every frame."""
+        is_init = tensordict.get("is_init", None)
+        for k, run in enumerate(self.runs):
+            if is_init is None or bool(is_init[k].any()):
+                run.choose_behaviour()
+            run.count_acting()
+        return torch.tensor([run.acting_source for run in self.runs])
+
     def observe(self, batch: TensorDictBase) -> None:
         for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
             run.buffer.extend(run_batch.to(run.device))
@@ -133,11 +144,13 @@ class EagerUpdater(_OffPolicy):
         if self.warming_up():
             tensordict["action"] = self.warmup_actions(tensordict)
             return tensordict
+        sources = self.choose_actors(tensordict)
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
-            for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
+            for run, td, source in zip(self.runs, tensordict.unbind(0), sources, strict=True):
+                actor = run.loss.source_actor_network if source else run.actor
                 with run.rng.active():
-                    actions.append(run.actor(td.to(run.device))["action"].cpu())
+                    actions.append(actor(td.to(run.device))["action"].cpu())
         tensordict["action"] = torch.stack(actions)
         return tensordict
 
@@ -233,9 +246,13 @@ class FusedUpdater(_OffPolicy):
         if self.warming_up():
             tensordict["action"] = self.warmup_actions(tensordict)
             return tensordict
-        fused = self.fused
+        fused, sources = self.fused, self.choose_actors(tensordict)
         obs = tensordict["observation"].to(self.device).unsqueeze(1)  # [K, 1, obs]
-        loc, scale = fused.head(fused.actor(obs))
+        net_out = fused.actor(obs)
+        if sources.any():  # `collector.behaviour="worth"`: these runs' sources act
+            sources = sources.to(self.device).view(-1, 1, 1)
+            net_out = torch.where(sources, fused.source(obs), net_out)
+        loc, scale = fused.head(net_out)
         noise = random_normal(self.runs, loc.shape[-1:]).to(loc.device)
         action = F.tanh_normal_action(
             loc.squeeze(1), scale.squeeze(1), noise, fused.centre, fused.half_range

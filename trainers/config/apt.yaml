@@ -12,7 +12,8 @@ source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt o
 
 loss:
   beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)
-  advantage: soft         # soft (eq:adv) | q (eq:adv_old) | authors (their code)
+  advantage: soft         # soft (eq:adv) | q (eq:adv_old) | authors (their code) | worth
+                          # (each actor's soft value under its own critic; design section 13)
   j2: cross_entropy       # cross_entropy (paper: -log pi(a_mu|s)) | bce (authors' code)
   beta_reduction: batch   # batch (one beta per step) | sample
   beta_max: 100.0         # upper clip of beta_t = exp(A_S - A_T)
@@ -36,6 +37,10 @@ collector:
   init_random_frames: 2000 # warm-up frames before the first update
   source_frames: null     # the first this many of them act with the source actor (null: half;
                           # 0: all random; docs/design.md section 10)
+  behaviour: target       # who acts after the warm-up: target (pi_phi) | worth (at each
+                          # episode's start, the source if A_S - A_T > 0)
+deploy: target            # the policy handed to the user (eval_return, checkpoint): target |
+                          # worth (the source while A_S - A_T > 0); both actors are logged
 eval:
   interval: 2000          # frames between evaluations
 

@@ -1,0 +1,30 @@
+# Issue "APT-RL worth choosing", candidates measured on the selection seeds 0-4 with the
+# slice's settings (15k frames, 2k warm-up of which 1000 frames act with the source, 50
+# updates per 50 frames, 5 eval episodes every 1500 frames) on its four targets. The `sac`,
+# `finetune`, `zeroshot` and `apt` (the former default) cells are halfcheetah_slice1's own
+# runs (same commands), copied in. Decision and numbers: docs/design.md section 13.
+defaults:
+  - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
+  - _self_
+
+name: apt_worth_candidates
+description: APT-RL with beta, behaviour and deployment from what each actor is worth (selection seeds 0-4), 15k frames
+frames: 15000
+seeds: [0, 1, 2, 3, 4]
+overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+algorithms:
+  apt_worth:               # beta, who acts and what is deployed, all from A_S - A_T = (1 - gamma)
+    script: apt            # (V_S under the source's own critic - V_T under the target critic)
+    overrides: [loss.advantage=worth, collector.behaviour=worth, deploy=worth, tau.mode=off,
+                collector.init_random_frames=2000, eval.interval=1500]
+  apt_worth_beta:          # only beta from worth; the target actor acts and is deployed
+    script: apt
+    overrides: [loss.advantage=worth, tau.mode=off, collector.init_random_frames=2000,
+                eval.interval=1500]
+grid:
+  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
+            halfcheetah/reward/T1]
+    algorithms: [sac, apt, finetune, zeroshot, apt_worth]
+  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
+            halfcheetah/reward/T1]
+    algorithms: [apt_worth_beta]
