@@ -108,7 +108,7 @@ def test_beta_against_known_critic(mode_actions, form, reduction):
 
 
 def set_linear_critic(params, w: torch.Tensor, offsets) -> None:
-    """Twin critic parameters (of `make_critic(hidden=())`) set to Q_k(s, a) = w . a + offsets[k]."""
+    """Twin critic parameters (`make_critic(hidden=())`) set to Q_k(s, a) = w . a + offsets[k]."""
     weight_key = next(k for k in params.keys(True, True) if k[-1] == "weight")
     bias_key = next(k for k in params.keys(True, True) if k[-1] == "bias")
     with torch.no_grad():

@@ -103,9 +103,9 @@ def test_differences_and_claims_follow_the_known_gains(tmp_path):
     assert claim.verdict == REPRODUCED, claim.evidence
     gap = tau_gap(results, DAMPING[0], DAMPING[1])
     assert gap.point == pytest.approx(400 * 2.5 / 3) and gap.low < gap.point < gap.high
-    beta = claim_beta(results, results.tasks)  # 2.0, then 0.5; the last three average 0.83
+    beta = claim_beta(results, DAMPING)  # 2.0, then 0.5; the last three average 0.83
     assert beta.verdict == REPRODUCED, beta.evidence
-    assert claim_fixed_beta(results, results.tasks).verdict == INCONCLUSIVE  # none ran
+    assert claim_fixed_beta(results, DAMPING).verdict == INCONCLUSIVE  # none ran
 
 
 def test_reversed_gains_refute_the_claims(tmp_path):
@@ -133,6 +133,37 @@ def test_the_authors_cells_get_their_own_verdicts(tmp_path):
     assert len(section) == 2 and "1. **APT-RL >= SAC" in section[1]
 
 
+def test_a_small_loss_within_the_margin_is_at_least_as_good(tmp_path):
+    """Claim 1's equivalence margin: a difference whose CI reaches 0 and stays above -10% of
+    SAC's mean |AUC| is "not worse"; one whose CI lies below 0 is worse."""
+    near = ExperimentResults.load(make_results(tmp_path / "near", {DAMPING[0]: -1}))
+    claim = claim_beats_scratch(near, near.tasks)
+    assert claim.verdict == REPRODUCED and "(not worse)" in claim.evidence
+    far = ExperimentResults.load(make_results(tmp_path / "far", {DAMPING[0]: -60}))
+    assert claim_beats_scratch(far, far.tasks).verdict == NOT_REPRODUCED
+
+
+def test_a_beta_that_does_not_drop_early_refutes_the_beta_claim(tmp_path):
+    tasks = dict(zip(DAMPING, [100, 100, 100], strict=True))
+    results = ExperimentResults.load(make_results(tmp_path, tasks, beta=(0.9, 1.0, 1.0, 1.0)))
+    claim = claim_beta(results, DAMPING)
+    assert claim.verdict == NOT_REPRODUCED and "early drop 0.00" in claim.evidence
+
+
+def test_fixed_beta_is_judged_on_the_least_similar_target(tmp_path):
+    """Claim 6 ablates beta on the family's least similar target (T4 by its level)."""
+    folder = make_results(tmp_path, dict(zip(DAMPING, [300, 300, 300], strict=True)))
+    for seed in range(5):  # fixed beta 2 on T2 only: no verdict
+        r = 100 + seed
+        write_run(folder / DAMPING[1] / "apt_beta2" / f"seed{seed}", [0, r, 2 * r, 3 * r])
+    claim = claim_fixed_beta(ExperimentResults.load(folder), DAMPING)
+    assert claim.verdict == INCONCLUSIVE and DAMPING[2] in claim.evidence
+    for seed in range(5):  # on T4, below the default: reproduced
+        r = 100 + seed
+        write_run(folder / DAMPING[2] / "apt_beta2" / f"seed{seed}", [0, r, 2 * r, 3 * r])
+    assert claim_fixed_beta(ExperimentResults.load(folder), DAMPING).verdict == REPRODUCED
+
+
 def test_beta_that_never_nears_one_refutes_the_beta_claim(tmp_path):
     tasks = dict(zip(DAMPING, [100, 100, 100], strict=True))
     results = ExperimentResults.load(make_results(tmp_path, tasks, beta=(0.9, 0.5, 0.5, 0.5)))
@@ -151,7 +182,7 @@ def test_report_script_writes_tables_claims_and_figures(tmp_path):
     assert done.returncode == 0, done.stderr
     report = (folder / "report.md").read_text()
     claims = [line for line in report.splitlines() if line[:3] in {f"{k}. " for k in range(1, 7)}]
-    assert len(claims) == 6 and "reproduced" in claims[0]
+    assert len(claims) == 6 and claims[0].split("**: ")[1].startswith("reproduced.")
     t1 = report.split("### halfcheetah/damping/T1")[1]
     apt = next(line for line in t1.splitlines() if line.startswith("| apt |"))
     cells = [c.strip() for c in apt.strip("|").split("|")]

@@ -2,7 +2,10 @@
 not reproduced, or inconclusive at this budget, with the numbers behind the verdict.
 
 Comparisons use the difference of two algorithms' seed means with a two-sample bootstrap 95%
-CI (`difference_band`): "better" when the CI lies above 0, "worse" below, "tie" otherwise.
+CI (`difference_band`): "better" when the CI lies above 0, "worse" when it lies below 0, "not
+worse" when it reaches 0 and its lower end lies above -`MARGIN` times the baseline's mean
+|AUC| (the equivalence margin of "at least as good"), "tie" otherwise. Beta's course (claim 5)
+is judged per seed with bootstrap CIs over the seeds.
 """
 
 from __future__ import annotations
@@ -18,6 +21,9 @@ from aptrl_torchrl.analysis.experiment_results import ExperimentResults
 from aptrl_torchrl.analysis.statistics import REPS, Estimate, contrast_band, difference_band
 
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
+MARGIN = 0.1  # "at least as good": the CI's lower end above -10% of the baseline's mean |AUC|
+BETA_DROP = 0.05  # claim 5's early drop: beta's early minimum at least 5% below its first value
+BETA_NEAR_ONE = (0.8, 1.25)  # claim 5's "near 1"
 
 
 @dataclass(frozen=True)
@@ -31,21 +37,38 @@ class Claim:
         return f"{self.number}. **{self.text}**: {self.verdict}. {self.evidence}"
 
 
+@dataclass(frozen=True)
+class Difference(Estimate):
+    """mean(algorithm) - mean(base) with its CI, and the equivalence margin it is judged by."""
+
+    margin: float = 0.0
+
+
 def difference(
     results: ExperimentResults, task: str, algorithm: str, base: str, measure: str = "auc"
-) -> Estimate | None:
-    """mean(algorithm) - mean(base) of a per-run measure (final or auc) on `task`, with CI."""
+) -> Difference | None:
+    """mean(algorithm) - mean(base) of a per-run measure (final or auc) on `task`, with CI and
+    the margin `MARGIN` * |mean(base)|."""
     cells = set(results.algorithms(task))
     if algorithm not in cells or base not in cells:
         return None
     a = results.scores(measure, algorithm, [task])
     b = results.scores(measure, base, [task])
     mean, low, high = difference_band(a, b)
-    return Estimate(float(mean[0]), float(low[0]), float(high[0]))
+    margin = MARGIN * abs(float(np.mean(b)))
+    return Difference(float(mean[0]), float(low[0]), float(high[0]), margin)
 
 
 def outcome(estimate: Estimate) -> str:
-    return "better" if estimate.low > 0 else "worse" if estimate.high < 0 else "tie"
+    """better (CI above 0), worse (CI below 0), not worse (CI reaches 0, lower end above
+    -margin) or tie."""
+    if estimate.low > 0:
+        return "better"
+    if estimate.high < 0:
+        return "worse"
+    if estimate.low > -getattr(estimate, "margin", 0.0):
+        return "not worse"
+    return "tie"
 
 
 def _describe(pairs: Sequence[tuple[str, Estimate]]) -> str:
@@ -55,8 +78,8 @@ def _describe(pairs: Sequence[tuple[str, Estimate]]) -> str:
 def claim_beats_scratch(
     results: ExperimentResults, tasks: Sequence[str], planned: Sequence[str] = (), apt: str = "apt"
 ) -> Claim:
-    """Not reproduced once a target is worse; reproduced when no target is worse and every
-    planned target ran; inconclusive otherwise."""
+    """Not reproduced once a target is worse; reproduced when every target is better or not
+    worse (within the margin) and every planned target ran; inconclusive otherwise."""
     text = "APT-RL >= SAC on every target, the adversarial one included"
     pairs = [(t, d) for t in tasks if (d := difference(results, t, apt, "sac")) is not None]
     if not pairs:
@@ -67,11 +90,14 @@ def claim_beats_scratch(
         verdict = NOT_REPRODUCED
     elif missing:
         verdict = INCONCLUSIVE
-    elif all(o == "better" or e.point >= 0 for o, (_, e) in zip(outcomes, pairs, strict=True)):
+    elif all(o in ("better", "not worse") for o in outcomes):
         verdict = REPRODUCED
     else:
         verdict = INCONCLUSIVE
-    evidence = "AUC difference APT-RL - SAC [95% CI]: " + _describe(pairs)
+    evidence = (
+        f"AUC difference APT-RL - SAC [95% CI] (not worse: lower end above -{MARGIN:.0%} of "
+        "SAC's mean |AUC|): " + _describe(pairs)
+    )
     finals = [(t, difference(results, t, apt, "sac", "final")) for t, _ in pairs]
     evidence += "; final-return difference: " + _describe(finals)
     if missing:
@@ -182,37 +208,55 @@ def claim_tau_follows_similarity(
     return Claim(4, text, verdict, evidence)
 
 
-def claim_beta(results: ExperimentResults, tasks: Sequence[str], apt: str = "apt") -> Claim:
-    """Drops early: the first logged beta_t is above the least beta_t of the first half.
-    Settles near 1: the mean of the last three logged values is within [0.8, 1.25]."""
+def seed_mean(values: np.ndarray, reps: int = REPS, seed: int = 0) -> Estimate:
+    """The mean of per-seed values with a bootstrap 95% CI over the seeds."""
+    point, low, high = contrast_band([np.asarray(values, dtype=float)], [1.0], reps, seed)
+    return Estimate(float(point), float(low), float(high))
+
+
+def claim_beta(results: ExperimentResults, family: Sequence[str], apt: str = "apt") -> Claim:
+    """On the damping targets (`family`; the paper expects beta to fall on an adversarial
+    one), per seed: the early drop 1 - min(first half of beta_t) / first beta_t and the late
+    level, the mean of the last three logged beta_t. A target drops when the drop's CI lies
+    above `BETA_DROP` (refuted when below), settles when the level's CI lies inside
+    `BETA_NEAR_ONE` (refuted when outside). Reproduced when every target drops and settles,
+    not reproduced when any target refutes either."""
     text = "beta drops early and settles near 1"
-    rows = []
-    for task in tasks:
+    low_one, high_one = BETA_NEAR_ONE
+    rows, refuted, confirmed = [], False, True
+    for task in family:
         if apt not in results.algorithms(task):
             continue
         _, beta = results.curve_matrix(task, apt, "beta")
+        beta = beta[:, ~np.isnan(beta).any(axis=0)]  # the rows before any update log none
         if beta.shape[1] < 3:
             continue
-        mean = beta.mean(axis=0)
-        first, low, last = mean[0], mean[: len(mean) // 2].min(), mean[-3:].mean()
-        rows.append((task, first, low, last, low < 0.95 * first, 0.8 <= last <= 1.25))
+        half = max(beta.shape[1] // 2, 1)
+        drop = seed_mean(1.0 - beta[:, :half].min(axis=1) / beta[:, 0])
+        level = seed_mean(beta[:, -3:].mean(axis=1))
+        drops, no_drop = drop.low > BETA_DROP, drop.high < BETA_DROP
+        settles = low_one <= level.low and level.high <= high_one
+        away = level.high < low_one or level.low > high_one
+        refuted |= no_drop or away
+        confirmed &= drops and settles
+        rows.append(f"{task}: early drop {drop.format(2)}, late level {level.format(2)}")
     if not rows:
-        return Claim(5, text, INCONCLUSIVE, "No APT-RL run logged beta_t at three evaluations.")
-    drops, settles = all(r[4] for r in rows), all(r[5] for r in rows)
-    verdict = (
-        REPRODUCED
-        if drops and settles
-        else NOT_REPRODUCED
-        if not settles and not any(r[5] for r in rows)
-        else INCONCLUSIVE
+        return Claim(5, text, INCONCLUSIVE, "No APT-RL run of the family logged beta_t thrice.")
+    verdict = NOT_REPRODUCED if refuted else REPRODUCED if confirmed else INCONCLUSIVE
+    evidence = (
+        f"Seed means [95% CI] on the damping targets (drop: 1 - early min / first, needs > "
+        f"{BETA_DROP:g}; level: mean of the last three, needs [{low_one:g}, {high_one:g}]): "
     )
-    evidence = "; ".join(
-        f"{t}: first {f:.2f}, early min {m:.2f}, last {s:.2f}" for t, f, m, s, _, _ in rows
-    )
-    return Claim(5, text, verdict, "Mean beta_t over seeds: " + evidence)
+    return Claim(5, text, verdict, evidence + "; ".join(rows))
 
 
-def claim_fixed_beta(results: ExperimentResults, tasks: Sequence[str], apt: str = "apt") -> Claim:
+def claim_fixed_beta(
+    results: ExperimentResults,
+    family: Sequence[str],
+    similarity: pd.DataFrame | None = None,
+    apt: str = "apt",
+) -> Claim:
+    """Judged on the least similar target of `family`, where the paper ablates beta."""
     text = "APT-RL beats fixed beta, except near beta = 1 on HalfCheetah"
     if apt != "apt":  # the `apt_beta*` cells are the default with a fixed beta
         return Claim(
@@ -222,8 +266,12 @@ def claim_fixed_beta(results: ExperimentResults, tasks: Sequence[str], apt: str 
             f"The fixed-beta runs share the default's settings, "
             f"not {apt}'s, so they differ from it in more than beta.",
         )
+    ran = [t for t in family if apt in results.algorithms(t)]
+    if not ran:
+        return Claim(6, text, INCONCLUSIVE, "No APT-RL run on the family's targets.")
+    least = similarity_order(similarity, ran)[-1]
     pairs, far = [], []
-    for task in tasks:
+    for task in [least]:
         for algorithm in results.algorithms(task):
             if not algorithm.startswith("apt_beta"):
                 continue
@@ -233,7 +281,12 @@ def claim_fixed_beta(results: ExperimentResults, tasks: Sequence[str], apt: str 
             if abs(np.log(beta)) > np.log(1.5):
                 far.append(outcome(estimate))
     if not far:
-        return Claim(6, text, INCONCLUSIVE, "No fixed-beta runs away from beta = 1.")
+        return Claim(
+            6,
+            text,
+            INCONCLUSIVE,
+            f"No fixed-beta runs away from beta = 1 on {least}, the least similar target.",
+        )
     verdict = (
         REPRODUCED if set(far) == {"better"} else NOT_REPRODUCED if "worse" in far else INCONCLUSIVE
     )
@@ -257,6 +310,6 @@ def judge_claims(
         claim_beats_repaint(results, tasks, apt),
         claim_finetuning(results, family, similarity, apt),
         claim_tau_follows_similarity(results, family, similarity, apt),
-        claim_beta(results, tasks, apt),
-        claim_fixed_beta(results, tasks, apt),
+        claim_beta(results, family, apt),
+        claim_fixed_beta(results, family, similarity, apt),
     ]

@@ -21,12 +21,16 @@ def _column(rows: Rows, key: str) -> tuple[list[float], list[float]]:
 
 
 def plot_run(rows: Rows, path: str | Path, title: str, baseline: Rows | None = None) -> Path:
-    """Eval return over frames (with the source actor's and the baseline's when present) and,
-    for APT-RL, beta_t in a second panel."""
+    """Eval return over frames (APT-RL: the deployed policy's, beside its target and source
+    actors'; the baseline's when given) and, for APT-RL, beta_t in a second panel."""
     has_beta = any("beta" in r for r in rows)
     fig, axes = plt.subplots(1, 2 if has_beta else 1, figsize=(11 if has_beta else 6, 3.6))
     ax = axes[0] if has_beta else axes
-    ax.plot(*_column(rows, "eval_return"), marker=".", label="eval return")
+    both = any("target_eval_return" in r for r in rows)
+    label = "deployed policy" if both else "eval return"
+    ax.plot(*_column(rows, "eval_return"), marker=".", lw=2.5, alpha=0.6, label=label)
+    if both:
+        ax.plot(*_column(rows, "target_eval_return"), marker=".", label="target actor")
     if any("source_eval_return" in r for r in rows):
         ax.plot(*_column(rows, "source_eval_return"), marker=".", label="source actor")
     if baseline:

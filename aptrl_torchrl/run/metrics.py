@@ -89,6 +89,9 @@ def summarize(
         "eval_return_best": max(r["eval_return"] for r in rows),
         "wall_time_s": wall,
     }
+    if "target_eval_return" in last:  # APT-RL: the target actor, and what was deployed
+        summary["target_eval_return_end"] = last["target_eval_return"]
+        summary["deployed_end"] = "source" if last.get("deployed_source") else "target"
     if "source_eval_return" in last:  # erosion of APT-RL's source shows here
         summary["source_eval_return_start"] = first["source_eval_return"]
         summary["source_eval_return_end"] = last["source_eval_return"]

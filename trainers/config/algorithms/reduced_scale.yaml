@@ -18,6 +18,9 @@ apt_authors:
   script: apt
   overrides: [preset=authors, tau.mode=off, collector.init_random_frames=2000,
               eval.interval=1500, eval.episodes=5]
+apt_paper:                # the paper's text (preset=paper): shared critic, soft advantage,
+  script: apt             # cross-entropy J2, random warm-up, the target actor deployed
+  overrides: [preset=paper, tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
 finetune:
   script: finetune
   overrides: [collector.init_random_frames=0, collector.learning_starts=2000,
