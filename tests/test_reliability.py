@@ -202,7 +202,8 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
     """SIGKILL after a few evaluations, then `resume=<folder>`: the eval curve equals the
     uninterrupted run's (bit for bit eager; within float rounding fused), with no row lost or
     repeated."""
-    options = [*TINY, "collector.total_frames=750", f"fast={str(fast).lower()}", "seeds=[0,1]"]
+    options = [*TINY, "collector.total_frames=500", "eval.interval=100"]
+    options += [f"fast={str(fast).lower()}", "seeds=[0,1]"]
     script = [sys.executable, str(ROOT / "trainers" / "sac.py"), *options]
     straight, killed = tmp_path / "straight", tmp_path / "killed"
     subprocess.run(

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from aptrl_torchrl.analysis.claims import difference, judge_claims
+from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
 from aptrl_torchrl.analysis.report_figures import (
     curves_figure,
@@ -161,6 +161,22 @@ def planned_tasks(folder: Path) -> list[str]:
     )
 
 
+SEED_ROLES = {
+    "selection": "selection seeds: they chose defaults, so verdicts on them are not held out",
+    "held-out": "held-out seeds: they chose nothing; these are the verdicts",
+}
+
+
+def seeds_note(folder: Path) -> list[str]:
+    """The experiment's seeds and their role (`seeds_role` in `experiment.yaml`), if it says."""
+    path = folder / "experiment.yaml"
+    spec = yaml.safe_load(path.read_text()) if path.exists() else {}
+    role = SEED_ROLES.get(spec.get("seeds_role", ""))
+    if role is None:
+        return []
+    return [f"**Seeds {', '.join(map(str, spec['seeds']))}** ({role}).", ""]
+
+
 def load_similarity(folder: Path) -> pd.DataFrame | None:
     files = sorted((folder / "similarity").glob("*.csv"))
     if not files:
@@ -250,14 +266,16 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
         "(cells with fewer show none). tau CIs: two-sample percentile bootstrap of the "
         f"difference of the seed means ({REPS} resamples).",
         "",
+        *seeds_note(folder),
         *run_section(results, folder),
         "## The paper's claims at this budget",
         "",
         "APT-RL below is this library's default (`apt`: the source's own critic, the soft "
         "advantage of eq. `eq:adv`, a warm-up whose first half acts with the source); the "
         "authors' public code is `apt_authors`. Each verdict "
-        "follows the rules of `aptrl_torchrl/analysis/claims.py` (a difference is better or "
-        "worse when its 95% CI excludes 0).",
+        "follows the rules of `aptrl_torchrl/analysis/claims.py`: a difference is better or "
+        "worse when its 95% CI excludes 0, and *not worse* (at least as good) when its CI "
+        f"reaches 0 with its lower end above -{MARGIN:.0%} of the baseline's mean |AUC|.",
         "",
         *[claim.line() for claim in judge_claims(results, family, similarity, planned)],
         "",

@@ -161,3 +161,4 @@ grid:
   - apt_random_warmup
   - apt_source_warmup
   - apt_sample_beta_source_warmup
+seeds_role: selection

@@ -120,3 +120,4 @@ grid:
   - halfcheetah/reward/T1
   algorithms:
   - apt_worth_beta
+seeds_role: selection

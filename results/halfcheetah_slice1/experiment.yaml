@@ -147,3 +147,4 @@ similarity:
   - 2
   - 3
   - 4
+seeds_role: selection

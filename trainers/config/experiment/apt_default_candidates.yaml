@@ -11,6 +11,7 @@ name: apt_default_candidates
 description: APT-RL variants on the adversarial reward T1 and damping T1, T2, T4, 15k frames, 5 seeds
 frames: 15000
 seeds: [0, 1, 2, 3, 4]
+seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 algorithms:                # the candidates, beside reduced_scale.yaml's sac and apt_random_warmup
   apt_sample_beta:         # a beta for each sample instead of one per step

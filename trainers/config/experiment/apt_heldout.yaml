@@ -12,6 +12,7 @@ name: apt_heldout
 description: The chosen APT-RL default against SAC, fine-tuning, the authors' code and the paper's text on held-out seeds 100-104, 15k frames
 frames: 15000
 seeds: [100, 101, 102, 103, 104]
+seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 grid:                       # launch order: the baselines and the default, then the readings
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,

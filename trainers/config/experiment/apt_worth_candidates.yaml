@@ -11,6 +11,7 @@ name: apt_worth_candidates
 description: APT-RL with beta, behaviour and deployment from what each actor is worth (selection seeds 0-4), 15k frames
 frames: 15000
 seeds: [0, 1, 2, 3, 4]
+seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 algorithms:
   apt_worth:               # beta, who acts and what is deployed, all from A_S - A_T = (1 - gamma)

@@ -14,6 +14,7 @@ name: halfcheetah_slice1
 description: HalfCheetah damping T1, T2, T4 and reward T1 at 15k frames, 5 seeds
 frames: 15000
 seeds: [0, 1, 2, 3, 4]
+seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 algorithms:                 # the former default's fixed-beta runs (random warm-up only)
   apt_random_warmup_beta0.5:

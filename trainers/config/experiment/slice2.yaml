@@ -9,6 +9,7 @@ name: slice2
 description: HalfCheetah damping T3 and reward T4, Ant legs T1-T4 at 15k frames, 5 seeds
 frames: 15000
 seeds: [0, 1, 2, 3, 4]
+seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 grid:
   - tasks: [halfcheetah/damping/T3, halfcheetah/reward/T4, ant/legs/T1, ant/legs/T2,
