@@ -31,6 +31,7 @@ from ..checkpoint import save_checkpoint
 from ..device import resolve_device
 from ..models import actor_network_widths
 from ..tasks import make_env
+from .episodes import EpisodeLedger
 from .evaluation import Evaluator, on_device
 from .metrics import LossMeans, MetricsTable, summarize
 from .resume import env_state, set_env_state, truncate_table
@@ -137,6 +138,7 @@ class Run:
         self.source_worth: float | None = None
         self.acting_source = False
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
+        self.ledger = EpisodeLedger()  # who acted in the training episodes, and their returns
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
@@ -210,9 +212,11 @@ class Run:
         """Evaluate now (the torchrl modules must hold the latest weights), log, checkpoint;
         `returns`, `source_returns`: the episodes' returns, when already computed."""
         extra = self.losses.pop(self.settings.tracked)
-        if self.source_actor is not None:  # the share of frames the source acted
+        if self.source_actor is not None:  # the share of frames the source acted, and the
             extra["source_acted"] = self.acted["source"] / max(self.acted["frames"], 1)
             self.acted = {"frames": 0, "source": 0}
+            for actor in ("source", "target"):  # last training episode each actor played
+                extra[f"train_return_{actor}"] = self.ledger.last_return(actor)
         row = self.evaluator.evaluate(
             self.frames, self.updates, extra, returns, source_returns, self.deploys_source
         )
@@ -321,6 +325,7 @@ class Run:
                 "source_worth": self.source_worth,
                 "acting_source": self.acting_source,
                 "acted": dict(self.acted),
+                "ledger": self.ledger.state_dict(),
             },
         }
 
@@ -349,6 +354,7 @@ class Run:
             choice = state["actor_choice"]
             self.source_worth, self.acting_source = choice["source_worth"], choice["acting_source"]
             self.acted = dict(choice["acted"])
+            self.ledger.load_state_dict(choice["ledger"])
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

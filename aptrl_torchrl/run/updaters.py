@@ -99,7 +99,11 @@ class _OffPolicy:
         """The warm-up's actions [K, A]: APT-RL's source actor mu_psi for the first
         `source_frames` frames (sampled, before any update), then uniform in the box."""
         if self.runs[0].frames >= self.source_warmup:
+            for run in self.runs:
+                run.ledger.acted("random")
             return random_actions(self.runs, self.spec)
+        for run in self.runs:
+            run.ledger.acted("source")
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
@@ -117,10 +121,12 @@ class _OffPolicy:
             if is_init is None or bool(is_init[k].any()):
                 run.choose_behaviour()
             run.count_acting()
+            run.ledger.acted("source" if run.acting_source else "target")
         return torch.tensor([run.acting_source for run in self.runs])
 
     def observe(self, batch: TensorDictBase) -> None:
         for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
+            run.ledger.observe(run_batch)
             run.buffer.extend(run_batch.to(run.device))
 
 

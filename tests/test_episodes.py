@@ -1,0 +1,43 @@
+"""`EpisodeLedger`: the returns of training episodes by the actor that played them."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+from tensordict import TensorDict
+
+from aptrl_torchrl.run.episodes import EpisodeLedger
+
+
+def frames(starts, dones, totals) -> TensorDict:
+    t = len(starts)
+    return TensorDict(
+        {
+            "is_init": torch.tensor(starts).view(t, 1),
+            ("next", "done"): torch.tensor(dones).view(t, 1),
+            ("next", "episode_reward"): torch.tensor(totals, dtype=torch.float32).view(t, 1),
+        },
+        batch_size=[t],
+    )
+
+
+def test_only_episodes_one_actor_played_throughout_count():
+    ledger = EpisodeLedger()
+    for actor in ["source", "source", "random", "random", "target", "target"]:
+        ledger.acted(actor)
+    # episodes: frames 0-1 (source), 2-3 (random), 4-5 (target, still running)
+    ledger.observe(frames([1, 0, 1, 0, 1, 0], [0, 1, 0, 1, 0, 0], [1, 3, -1, -2, 5, 6]))
+    assert ledger.last_return("source") == 3 and ledger.last_return("random") == -2
+    assert math.isnan(ledger.last_return("target"))
+    ledger.acted("source")  # the running episode changes actor: it counts for none
+    ledger.acted("target")
+    ledger.observe(frames([0, 0], [0, 1], [7, 9]))
+    assert math.isnan(ledger.last_return("target")) and ledger.last_return("source") == 3
+    state = ledger.state_dict()
+    again = EpisodeLedger()
+    again.load_state_dict(state)
+    assert again.returns == ledger.returns
+    with pytest.raises(ValueError, match="actor must be one of"):
+        ledger.acted("teacher")
