@@ -27,6 +27,7 @@ from aptrl_torchrl.run import (
     build_sac_loss,
     make_updater,
 )
+from aptrl_torchrl.run.episodes import EpisodeLedger
 
 TASK = "halfcheetah/damping/T1"
 SAC = SACSettings(hidden=(32, 32))
@@ -308,5 +309,11 @@ def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
         expected = run.source_actor if deployed is source else run.actor
         with torch.no_grad():
             torch.testing.assert_close(saved.module[0](obs), expected.module[0](obs))
+    run.settings = replace(run.settings, deploy="returns")  # by the training frames' rewards
+    for rewards, deployed in (([], source), ([-5.0, -0.1], target), ([5.0, -0.1], source)):
+        run.ledger = EpisodeLedger()
+        for actor, reward in zip(("source", "random"), rewards, strict=False):
+            run.ledger.rewards[actor].append(reward)
+        assert run.evaluate(target, source)["eval_return"] == deployed.mean().item()
     with pytest.raises(ValueError, match="no source actor"):
         sac_run(tmp_path / "sac", 0, behaviour="worth")

@@ -18,6 +18,7 @@ def frames(starts, dones, totals) -> TensorDict:
             "is_init": torch.tensor(starts).view(t, 1),
             ("next", "done"): torch.tensor(dones).view(t, 1),
             ("next", "episode_reward"): torch.tensor(totals, dtype=torch.float32).view(t, 1),
+            ("next", "reward"): torch.zeros(t, 1),
         },
         batch_size=[t],
     )
@@ -41,3 +42,22 @@ def test_only_episodes_one_actor_played_throughout_count():
     assert again.returns == ledger.returns
     with pytest.raises(ValueError, match="actor must be one of"):
         ledger.acted("teacher")
+
+
+def test_reward_rates_say_whether_the_source_earns_more():
+    """The source against the target actor's last frames, or the random warm-up's before the
+    target actor acted; with no evidence, the source."""
+    ledger = EpisodeLedger(window=2)
+    assert ledger.source_earns_more()
+    for actor in ["source", "source", "random", "random"]:
+        ledger.acted(actor)
+    batch = frames([1, 0, 1, 0], [0, 1, 0, 1], [-5, -10, 0, 0])
+    batch["next", "reward"] = torch.tensor([-5.0, -5.0, 0.0, 0.0]).view(4, 1)
+    ledger.observe(batch)
+    assert ledger.reward_rate("source") == -5 and not ledger.source_earns_more()
+    for _ in range(3):
+        ledger.acted("target")
+    batch = frames([1, 0, 0], [0, 0, 0], [-9, -18, -27])
+    batch["next", "reward"] = torch.tensor([-9.0, -9.0, -9.0]).view(3, 1)
+    ledger.observe(batch)
+    assert ledger.reward_rate("target") == -9 and ledger.source_earns_more()

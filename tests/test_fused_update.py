@@ -164,6 +164,24 @@ def test_fused_equals_apt_loss(options):
         assert all(p.grad is None for p in fused.source.parameters())
 
 
+@pytest.mark.parametrize("measured", [float("inf"), 0.0, -3.0])
+def test_the_return_guard_caps_beta_alike_in_both_paths(measured):
+    """`return_guard`: beta <= exp(the source's measured reward-rate gap), in `APTLoss` and in
+    `FusedUpdate` alike; without evidence (inf), nothing changes."""
+    loss = make_loss("apt", advantage="worth", return_guard=True)
+    loss.source_rate_gap.fill_(measured)
+    batch = random_batch(48, seed=3)
+    out, draws, grads = eager(loss, batch)
+    fused = FusedUpdate([loss], lr=3e-4, alpha_lr=3e-4)
+    fused.source_rate_gap.fill_(measured)
+    fused_out = fused(batch.unsqueeze(0), noise=[d.unsqueeze(0) for d in draws])
+    for key in ("beta", "loss_transfer", "loss_actor"):
+        torch.testing.assert_close(fused_out[key][0], out[key], atol=TOL, rtol=TOL, msg=key)
+    gap = out["advantage_source"] - out["advantage_target"]
+    expected = gap.clamp(max=measured).exp().clamp(max=100.0)  # one beta per step
+    torch.testing.assert_close(out["beta"], expected)
+
+
 @pytest.mark.parametrize("loss_function", ["l2", "smooth_l1"])
 @pytest.mark.parametrize("bounds", [(-1.0, 1.0), (-0.4, 2.0)])
 def test_fused_equals_sac_loss(bounds, loss_function):

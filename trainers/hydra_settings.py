@@ -50,6 +50,7 @@ APT_OPTIONS = (
     "sync_source",
     "source_critic",
     "source_update_start",
+    "return_guard",
 )
 
 

@@ -127,6 +127,10 @@ class APTLoss(SACLoss):
             buffer `num_updates`, which every forward with gradients enabled increments.
         log_prob_eps: clip of actions inside the box for log pi(a_mu|s), see
             `tanh_normal_log_prob`.
+        return_guard: beta at most exp(`source_rate_gap`), a buffer the run's updater sets
+            from its training frames (the source's recent reward per step minus the target
+            actor's, `EpisodeLedger.source_rate_gap`): a critic that still rates an
+            adversarial source by the source task's values cannot pull pi_phi toward it.
         **sac_kwargs: any `SACLoss` option (``alpha_init``, ``fixed_alpha``, ...).
 
     The forward returns ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
@@ -168,6 +172,7 @@ class APTLoss(SACLoss):
         source_qvalue_params: TensorDictBase | None = None,
         source_update_start: int = 0,
         log_prob_eps: float = 1e-6,
+        return_guard: bool = False,
         **sac_kwargs,
     ) -> None:
         if isinstance(beta, str) and beta not in BETA_MODES:
@@ -201,13 +206,22 @@ class APTLoss(SACLoss):
             )
         super().__init__(actor_network, qvalue_network, **sac_kwargs)
         self.transfer = F.TransferOptions(
-            beta, advantage, j2, beta_reduction, math.log(beta_max), beta_grad, log_prob_eps
+            beta,
+            advantage,
+            j2,
+            beta_reduction,
+            math.log(beta_max),
+            beta_grad,
+            log_prob_eps,
+            return_guard,
         )
         self.sync_source = sync_source
         self.source_critic = source_critic
         self.own_source_critic = own
         self.source_update_start = int(source_update_start)
         self.register_buffer("num_updates", torch.zeros((), dtype=torch.long))
+        # `return_guard`: the source's measured reward-rate gap (its updater sets it)
+        self.register_buffer("source_rate_gap", torch.full((), math.inf))
         self.convert_to_functional(source_actor_network, "source_actor_network")
         self._set_in_keys()
         if not sync_source:
@@ -417,6 +431,7 @@ class APTLoss(SACLoss):
             mu.action,
             pi.centre,
             pi.half_range,
+            self.source_rate_gap,
         )
         out["loss_transfer"] = (beta * cross_entropy).mean()
         q_gap, log_prob_gap = F.advantage_parts(q_pi, pi.log_prob, q_mu, mu.log_prob)

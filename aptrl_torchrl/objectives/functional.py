@@ -217,6 +217,7 @@ class TransferOptions:
     log_beta_max: float = math.log(100.0)
     beta_grad: bool = False  # differentiate beta * J2 through beta (through A_T) into phi
     log_prob_eps: float = 1e-6  # `tanh_normal_log_prob_at`'s clip inside the box
+    return_guard: bool = False  # beta <= exp(the source's measured reward-rate gap)
 
 
 def transfer_term(
@@ -229,17 +230,26 @@ def transfer_term(
     action_mu: Tensor,
     centre: Tensor,
     half_range: Tensor,
+    source_rate_gap: Tensor | None = None,
 ) -> tuple[Tensor, Tensor]:
     """(beta, J2) per sample, so that the transfer loss is mean(beta * J2) (eq. `eq:update`).
 
     beta: a fixed float, or beta_t = exp(A_S - A_T) (`transfer_weight`), detached unless
-    `options.beta_grad`. J2: ``"cross_entropy"`` (`policy_cross_entropy`, the paper) or
-    ``"bce"`` (`binary_cross_entropy_j2`, the authors' code); a_mu enters it detached.
+    `options.beta_grad`. With `options.return_guard`, beta is at most exp(`source_rate_gap`),
+    the source's measured reward per step on its training frames minus the target actor's
+    (broadcast over the batch's leading dims; +inf: no evidence): the source must be worth
+    more by its critic and by what it earned, and an adversarial source whose critic still
+    holds the source task's values gets beta near 0.
+    J2: ``"cross_entropy"`` (`policy_cross_entropy`, the paper) or ``"bce"``
+    (`binary_cross_entropy_j2`, the authors' code); a_mu enters it detached.
     """
     gap = advantage_source - advantage_target
     if isinstance(options.beta, str):
         beta = transfer_weight(gap, options.beta_reduction, options.log_beta_max)
         beta = beta if options.beta_grad else beta.detach()
+        if options.return_guard and source_rate_gap is not None:
+            shape = source_rate_gap.shape + (1,) * (beta.ndim - source_rate_gap.ndim)
+            beta = torch.minimum(beta, source_rate_gap.reshape(shape).exp())
     else:
         beta = torch.full_like(gap, float(options.beta)).detach()
     if options.j2 == "bce":

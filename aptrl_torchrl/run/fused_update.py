@@ -206,6 +206,7 @@ class FusedUpdate(nn.Module):
             for name in APT_OPTIONS:
                 setattr(self, name, getattr(first, name))
             self.num_updates = int(first.num_updates)
+            self.register_buffer("source_rate_gap", torch.full((self.k,), float("inf")))
             self._mirror("source")
             self.source.requires_grad_(self.sync_source)
             self.same_widths = all(  # then both actors run as one ensemble of 2K members
@@ -451,6 +452,7 @@ class FusedUpdate(nn.Module):
             actions[k:],
             self.centre,
             self.half_range,
+            self.source_rate_gap,
         )
         q_gap, log_prob_gap = F.advantage_parts(q[0], log_probs[:k], q[1], log_probs[k:])
         out.update(

@@ -128,11 +128,11 @@ class Run:
         self.loss = loss.to(self.device)
         self.actor = actor.to(self.device)
         self.source_actor = None if source_actor is None else source_actor.to(self.device)
-        worth = [settings.collect.behaviour == "worth", settings.deploy == "worth"]
-        if any(worth) and source_actor is None:
+        choices = [settings.collect.behaviour != "target", settings.deploy != "target"]
+        if any(choices) and source_actor is None:
             raise ValueError(
-                "collector.behaviour='worth' and deploy='worth' choose between APT-RL's source "
-                f"and target actors: {settings.algorithm} has no source actor."
+                "collector.behaviour and deploy other than 'target' choose between APT-RL's "
+                f"source and target actors: {settings.algorithm} has no source actor."
             )
         # A_S - A_T of the last update round (None before any): who acts, what is deployed
         self.source_worth: float | None = None
@@ -186,10 +186,13 @@ class Run:
 
     @property
     def deploys_source(self) -> bool:
-        """`deploy="worth"`: the source while its worth is > 0, and before any update."""
-        if self.settings.deploy != "worth":
-            return False
-        return self.source_worth is None or self.source_worth > 0
+        """The source is the deployed policy (`RunSettings.deploy`)."""
+        deploy = self.settings.deploy
+        if deploy == "returns":
+            return self.ledger.source_earns_more()
+        if deploy == "worth":
+            return self.source_worth is None or self.source_worth > 0
+        return False
 
     def choose_behaviour(self) -> None:
         """At an episode's start (`collector.behaviour="worth"`): the source acts if it is

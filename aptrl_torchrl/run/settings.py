@@ -19,7 +19,8 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
 
 
 # who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
-ACTOR_CHOICES = ("target", "worth")
+BEHAVIOURS = ("target", "worth")
+DEPLOYS = ("target", "worth", "returns")
 
 
 def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:
@@ -98,7 +99,7 @@ class CollectSettings:
     behaviour: str = "target"
 
     def __post_init__(self) -> None:
-        _choice("collector behaviour", self.behaviour, ACTOR_CHOICES)
+        _choice("collector behaviour", self.behaviour, BEHAVIOURS)
         _positive("total_frames", self.total_frames)
         _positive("frames_per_batch", self.frames_per_batch)
         _positive("init_random_frames", self.init_random_frames, allow_zero=True)
@@ -152,9 +153,12 @@ class RunSettings:
 
     `tracked` names loss outputs averaged into each eval row (e.g. APT-RL's ``beta``).
     `deploy`: the policy the run hands its user, evaluated as `eval_return` and saved in its
-    checkpoint. ``"target"``: the target actor. ``"worth"`` (APT-RL only): the source actor
-    while the last update round's A_S - A_T is > 0 (and before any update), else the target
-    actor: a choice from the critics, i.e. from training data, never from evaluations.
+    checkpoint. ``"target"``: the target actor. APT-RL only, choices from training data,
+    never from evaluations: ``"returns"``: the source actor while its last 1000 training
+    frames earned at least the reward per step of the target actor's last 1000 (before the
+    target actor acted: of the random warm-up's; before any frame: the source;
+    `EpisodeLedger.source_earns_more`); ``"worth"``: the source while the last update
+    round's A_S - A_T is > 0 (and before any update), by the critics.
     """
 
     task: str
@@ -169,7 +173,7 @@ class RunSettings:
     deploy: str = "target"
 
     def __post_init__(self) -> None:
-        _choice("deploy", self.deploy, ACTOR_CHOICES)
+        _choice("deploy", self.deploy, DEPLOYS)
         first = self.collect.first_update
         if self.updates_per_batch and self.collect.total_frames <= first:
             raise ValueError(

@@ -124,6 +124,10 @@ class _OffPolicy:
             run.ledger.acted("source" if run.acting_source else "target")
         return torch.tensor([run.acting_source for run in self.runs])
 
+    def source_rate_gaps(self) -> Tensor:
+        """Each run's `EpisodeLedger.source_rate_gap` [K], for `APTLoss`'s return guard."""
+        return torch.tensor([run.ledger.source_rate_gap() for run in self.runs])
+
     def observe(self, batch: TensorDictBase) -> None:
         for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
             run.ledger.observe(run_batch)
@@ -162,9 +166,12 @@ class EagerUpdater(_OffPolicy):
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         out = []
-        for run, optimizer, target in zip(
-            self.runs, self.optimizers, self.target_updates, strict=True
+        gaps = self.source_rate_gaps()
+        for run, optimizer, target, gap in zip(
+            self.runs, self.optimizers, self.target_updates, gaps, strict=True
         ):
+            if isinstance(run.loss, APTLoss):
+                run.loss.source_rate_gap.fill_(float(gap))
             total = None
             with run.rng.active():
                 for _ in range(self.updates_per_batch):
@@ -273,6 +280,8 @@ class FusedUpdater(_OffPolicy):
         return self.fused.deterministic_actions(observation.to(self.device), source).cpu()
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
+        if self.fused.apt:
+            self.fused.source_rate_gap.copy_(self.source_rate_gaps())
         total = None
         for _ in range(self.updates_per_batch):
             safe_point()

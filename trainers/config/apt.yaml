@@ -22,6 +22,8 @@ loss:
   source_critic: own      # own: its pretrained critic, trained on target data (keeps the
                           # source alive; docs/design.md) | shared: the target critic (paper)
   source_update_start: 0  # J1(psi) starts after this many updates (delayed source update)
+  return_guard: false     # true: beta <= 1 while the source's recent training frames earned
+                          # less per step than the target actor's (design section 13)
 optim:
   source_lr: 3.0e-4       # alpha_S of Algorithm 1
 tau:                      # relative transfer performance against scratch SAC
@@ -40,7 +42,9 @@ collector:
   behaviour: target       # who acts after the warm-up: target (pi_phi) | worth (at each
                           # episode's start, the source if A_S - A_T > 0)
 deploy: target            # the policy handed to the user (eval_return, checkpoint): target |
-                          # worth (the source while A_S - A_T > 0); both actors are logged
+                          # returns (the source while its recent training frames earned at
+                          # least the target actor's reward per step) | worth (the source
+                          # while A_S - A_T > 0); both actors are logged
 eval:
   interval: 2000          # frames between evaluations
 

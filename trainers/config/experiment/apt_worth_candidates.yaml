@@ -18,6 +18,11 @@ algorithms:
     script: apt            # (V_S under the source's own critic - V_T under the target critic)
     overrides: [loss.advantage=worth, collector.behaviour=worth, deploy=worth, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
+  apt_worth_guarded:       # apt_worth, its beta capped by the measured reward-rate gap and the
+    script: apt            # deployed actor chosen by the training frames' reward per step
+    overrides: [loss.advantage=worth, collector.behaviour=worth, deploy=returns,
+                loss.return_guard=true, tau.mode=off, collector.init_random_frames=2000,
+                eval.interval=1500]
   apt_worth_beta:          # only beta from worth; the target actor acts and is deployed
     script: apt
     overrides: [loss.advantage=worth, tau.mode=off, collector.init_random_frames=2000,
@@ -26,6 +31,9 @@ grid:
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
             halfcheetah/reward/T1]
     algorithms: [sac, apt, finetune, zeroshot, apt_worth]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4, halfcheetah/damping/T1,
+            halfcheetah/damping/T2]
+    algorithms: [apt_worth_guarded]
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
             halfcheetah/reward/T1]
     algorithms: [apt_worth_beta]
