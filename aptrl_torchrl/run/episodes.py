@@ -36,10 +36,13 @@ class EpisodeLedger:
 
     def observe(self, batch: TensorDictBase) -> None:
         """A run's collected frames [T] (with `is_init` and the `RewardSum` episode reward),
-        in the order their actors were noted."""
-        if not self._pending or "is_init" not in batch.keys():
+        the last T frames whose actors were noted (earlier notes, of frames collected but never
+        observed, are dropped)."""
+        frames_seen = batch.numel()
+        if len(self._pending) < frames_seen or "is_init" not in batch.keys():
             self._pending.clear()
             return
+        self._pending = self._pending[-frames_seen:]
         starts = batch["is_init"].reshape(-1).tolist()
         dones = batch["next", "done"].reshape(-1).tolist()
         totals = batch["next", "episode_reward"].reshape(-1).tolist()

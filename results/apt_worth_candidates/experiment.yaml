@@ -25,6 +25,13 @@ algorithms:
     - collector.init_random_frames=2000
     - eval.interval=1500
     - eval.episodes=5
+  apt_paper:
+    script: apt
+    overrides:
+    - preset=paper
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
   finetune:
     script: finetune
     overrides:
@@ -79,6 +86,16 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
+  apt_worth_guarded:
+    script: apt
+    overrides:
+    - loss.advantage=worth
+    - collector.behaviour=worth
+    - deploy=returns
+    - loss.return_guard=true
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
   apt_worth_beta:
     script: apt
     overrides:
@@ -96,6 +113,7 @@ seeds:
 - 2
 - 3
 - 4
+seeds_role: selection
 overrides:
 - eval.episodes=5
 - wandb.mode=disabled
@@ -114,10 +132,16 @@ grid:
   - zeroshot
   - apt_worth
 - tasks:
+  - halfcheetah/reward/T1
+  - halfcheetah/damping/T4
+  - halfcheetah/damping/T1
+  - halfcheetah/damping/T2
+  algorithms:
+  - apt_worth_guarded
+- tasks:
   - halfcheetah/damping/T1
   - halfcheetah/damping/T2
   - halfcheetah/damping/T4
   - halfcheetah/reward/T1
   algorithms:
   - apt_worth_beta
-seeds_role: selection
