@@ -177,6 +177,23 @@ def seeds_note(folder: Path) -> list[str]:
     return [f"**Seeds {', '.join(map(str, spec['seeds']))}** ({role}).", ""]
 
 
+def describe_apt(folder: Path) -> str:
+    """How the `apt` cells ran, from one run's `config.yaml`: the advantage form, who acted
+    and what was deployed (keys a run of an older default lacks are the paper's)."""
+    configs = sorted(folder.glob("*/*/*/apt/seed*/config.yaml"))
+    if not configs:
+        return "none ran"
+    cfg = yaml.safe_load(configs[0].read_text())
+    loss, collector = cfg.get("loss", {}), cfg.get("collector", {})
+    guard = ", return guard" if loss.get("return_guard") else ""
+    return (
+        f"advantage `{loss.get('advantage', 'soft')}`{guard}, source critic "
+        f"`{loss.get('source_critic', 'own')}`, {collector.get('source_frames', 0)} source "
+        f"warm-up frames, behaviour `{collector.get('behaviour', 'target')}`, deployed "
+        f"`{cfg.get('deploy', 'target')}`"
+    )
+
+
 def load_similarity(folder: Path) -> pd.DataFrame | None:
     files = sorted((folder / "similarity").glob("*.csv"))
     if not files:
@@ -270,8 +287,7 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
         *run_section(results, folder),
         "## The paper's claims at this budget",
         "",
-        "APT-RL below is this library's default (`apt`: the source's own critic, the soft "
-        "advantage of eq. `eq:adv`, a warm-up whose first half acts with the source); the "
+        f"APT-RL below is the `apt` cells ({describe_apt(folder)}); the "
         "authors' public code is `apt_authors`. Each verdict "
         "follows the rules of `aptrl_torchrl/analysis/claims.py`: a difference is better or "
         "worse when its 95% CI excludes 0, and *not worse* (at least as good) when its CI "

@@ -12,8 +12,8 @@ source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt o
 
 loss:
   beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)
-  advantage: soft         # soft (eq:adv) | q (eq:adv_old) | authors (their code) | worth
-                          # (each actor's soft value under its own critic; design section 13)
+  advantage: worth        # worth (each actor's soft value under its own critic; design
+                          # section 13) | soft (eq:adv, the paper) | q (eq:adv_old) | authors
   j2: cross_entropy       # cross_entropy (paper: -log pi(a_mu|s)) | bce (authors' code)
   beta_reduction: batch   # batch (one beta per step) | sample
   beta_max: 100.0         # upper clip of beta_t = exp(A_S - A_T)
@@ -22,8 +22,8 @@ loss:
   source_critic: own      # own: its pretrained critic, trained on target data (keeps the
                           # source alive; docs/design.md) | shared: the target critic (paper)
   source_update_start: 0  # J1(psi) starts after this many updates (delayed source update)
-  return_guard: false     # true: beta <= 1 while the source's recent training frames earned
-                          # less per step than the target actor's (design section 13)
+  return_guard: true      # beta <= exp(the source's measured reward per step minus the
+                          # target actor's) (design section 13) | false
 optim:
   source_lr: 3.0e-4       # alpha_S of Algorithm 1
 tau:                      # relative transfer performance against scratch SAC
@@ -39,12 +39,12 @@ collector:
   init_random_frames: 2000 # warm-up frames before the first update
   source_frames: null     # the first this many of them act with the source actor (null: half;
                           # 0: all random; docs/design.md section 10)
-  behaviour: target       # who acts after the warm-up: target (pi_phi) | worth (at each
-                          # episode's start, the source if A_S - A_T > 0)
-deploy: target            # the policy handed to the user (eval_return, checkpoint): target |
-                          # returns (the source while its recent training frames earned at
-                          # least the target actor's reward per step) | worth (the source
-                          # while A_S - A_T > 0); both actors are logged
+  behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the
+                          # source if A_S - A_T > 0) | target (pi_phi, the paper)
+deploy: returns           # the policy handed to the user (eval_return, checkpoint): returns
+                          # (the source while its recent training frames earned at least the
+                          # target actor's reward per step) | target (the paper) | worth (the
+                          # source while A_S - A_T > 0); both actors are logged
 eval:
   interval: 2000          # frames between evaluations
 

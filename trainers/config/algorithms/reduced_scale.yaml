@@ -12,7 +12,7 @@ apt:                      # the default: the first 1000 warm-up frames act with 
   overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
 apt_random_warmup:        # the former default: a warm-up of random actions only
   script: apt
-  overrides: [collector.source_frames=0, tau.mode=off, collector.init_random_frames=2000,
+  overrides: [preset=former_default, collector.source_frames=0, tau.mode=off, collector.init_random_frames=2000,
               eval.interval=1500]
 apt_authors:
   script: apt

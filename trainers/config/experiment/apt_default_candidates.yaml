@@ -16,23 +16,23 @@ overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false
 algorithms:                # the candidates, beside reduced_scale.yaml's sac and apt_random_warmup
   apt_sample_beta:         # a beta for each sample instead of one per step
     script: apt
-    overrides: [loss.beta_reduction=sample, collector.source_frames=0, tau.mode=off,
+    overrides: [preset=former_default, loss.beta_reduction=sample, collector.source_frames=0, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
   apt_source_warmup:       # the first 1000 warm-up frames act with the source, 1000 at random
     script: apt
-    overrides: [collector.source_frames=1000, tau.mode=off, collector.init_random_frames=2000,
+    overrides: [preset=former_default, collector.source_frames=1000, tau.mode=off, collector.init_random_frames=2000,
                 eval.interval=1500]
   apt_sample_beta_source_warmup:   # both
     script: apt
-    overrides: [loss.beta_reduction=sample, collector.source_frames=1000, tau.mode=off,
+    overrides: [preset=former_default, loss.beta_reduction=sample, collector.source_frames=1000, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
   apt_authors_advantage:   # the source warm-up with the authors' advantage form (their code's
     script: apt            # compute_advantage): does beta_t then stay near 1 on damping?
-    overrides: [loss.advantage=authors, collector.source_frames=1000, tau.mode=off,
+    overrides: [preset=former_default, loss.advantage=authors, collector.source_frames=1000, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
   apt_q_advantage:         # the source warm-up with eq. eq:adv_old: A_S - A_T = Q(a_mu) - Q(a_pi),
     script: apt            # no entropy terms
-    overrides: [loss.advantage=q, collector.source_frames=1000, tau.mode=off,
+    overrides: [preset=former_default, loss.advantage=q, collector.source_frames=1000, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
 grid:
   - tasks: [halfcheetah/reward/T1]

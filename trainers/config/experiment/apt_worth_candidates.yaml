@@ -2,7 +2,8 @@
 # slice's settings (15k frames, 2k warm-up of which 1000 frames act with the source, 50
 # updates per 50 frames, 5 eval episodes every 1500 frames) on its four targets. The `sac`,
 # `finetune`, `zeroshot` and `apt` (the former default) cells are halfcheetah_slice1's own
-# runs (same commands), copied in. Decision and numbers: docs/design.md section 13.
+# runs, copied in (their `apt` is the former default, `preset=former_default`). The
+chosen default is `apt_worth_guarded`. Decision and numbers: docs/design.md section 13.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
   - _self_
@@ -16,8 +17,9 @@ overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false
 algorithms:
   apt_worth:               # beta, who acts and what is deployed, all from A_S - A_T = (1 - gamma)
     script: apt            # (V_S under the source's own critic - V_T under the target critic)
-    overrides: [loss.advantage=worth, collector.behaviour=worth, deploy=worth, tau.mode=off,
-                collector.init_random_frames=2000, eval.interval=1500]
+    overrides: [loss.advantage=worth, collector.behaviour=worth, deploy=worth,
+                loss.return_guard=false, tau.mode=off, collector.init_random_frames=2000,
+                eval.interval=1500]
   apt_worth_guarded:       # apt_worth, its beta capped by the measured reward-rate gap and the
     script: apt            # deployed actor chosen by the training frames' reward per step
     overrides: [loss.advantage=worth, collector.behaviour=worth, deploy=returns,
@@ -25,7 +27,8 @@ algorithms:
                 eval.interval=1500]
   apt_worth_beta:          # only beta from worth; the target actor acts and is deployed
     script: apt
-    overrides: [loss.advantage=worth, tau.mode=off, collector.init_random_frames=2000,
+    overrides: [loss.advantage=worth, loss.return_guard=false, collector.behaviour=target,
+                deploy=target, tau.mode=off, collector.init_random_frames=2000,
                 eval.interval=1500]
 grid:
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,

@@ -19,11 +19,11 @@ overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false
 algorithms:                 # the former default's fixed-beta runs (random warm-up only)
   apt_random_warmup_beta0.5:
     script: apt
-    overrides: [loss.beta=0.5, collector.source_frames=0, tau.mode=off,
+    overrides: [preset=former_default, loss.beta=0.5, collector.source_frames=0, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
   apt_random_warmup_beta1:
     script: apt
-    overrides: [loss.beta=1.0, collector.source_frames=0, tau.mode=off,
+    overrides: [preset=former_default, loss.beta=1.0, collector.source_frames=0, tau.mode=off,
                 collector.init_random_frames=2000, eval.interval=1500]
 grid:                       # launch order: the core comparison, then REPAINT, fixed beta, authors
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,

@@ -18,6 +18,8 @@ buffer:
 collector:
   init_random_frames: 10000
   source_frames: 0        # their warm-up acts at random throughout
+  behaviour: target       # their target actor acts ...
+deploy: target            # ... and is the policy they report
 eval:
   interval: 1000
   episodes: 10

@@ -10,3 +10,4 @@ loss:
   beta_grad: true
   sync_source: true
   source_critic: own
+  return_guard: false     # their beta knows no training returns

@@ -12,6 +12,7 @@ loss:
   beta_grad: false
   sync_source: true
   source_critic: shared
+  return_guard: false
 collector:
   source_frames: 0
   behaviour: target
