@@ -27,12 +27,18 @@ def plot_run(rows: Rows, path: str | Path, title: str, baseline: Rows | None = N
     fig, axes = plt.subplots(1, 2 if has_beta else 1, figsize=(11 if has_beta else 6, 3.6))
     ax = axes[0] if has_beta else axes
     both = any("target_eval_return" in r for r in rows)
-    label = "deployed policy" if both else "eval return"
-    ax.plot(*_column(rows, "eval_return"), marker=".", lw=2.5, alpha=0.6, label=label)
-    if both:
-        ax.plot(*_column(rows, "target_eval_return"), marker=".", label="target actor")
-    if any("source_eval_return" in r for r in rows):
-        ax.plot(*_column(rows, "source_eval_return"), marker=".", label="source actor")
+    if both:  # the two actors in colour, the deployed one traced over them in black
+        ax.plot(
+            *_column(rows, "target_eval_return"), marker=".", lw=3, alpha=0.6, label="target actor"
+        )
+        ax.plot(
+            *_column(rows, "source_eval_return"), marker=".", lw=3, alpha=0.6, label="source actor"
+        )
+        ax.plot(*_column(rows, "eval_return"), color="k", ls=":", lw=1.5, label="deployed policy")
+    else:
+        ax.plot(*_column(rows, "eval_return"), marker=".", label="eval return")
+        if any("source_eval_return" in r for r in rows):
+            ax.plot(*_column(rows, "source_eval_return"), marker=".", label="source actor")
     if baseline:
         ax.plot(*_column(baseline, "eval_return"), marker=".", ls="--", label="scratch SAC")
     ax.set_xlabel("frames")
