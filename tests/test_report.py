@@ -194,6 +194,9 @@ def test_report_script_writes_tables_claims_and_figures(tmp_path):
     for name in ("learning_curves", "tau", "beta", "source_return", "performance_profile"):
         assert (folder / f"{name}.png").stat().st_size > 0
     assert "IQM" in report and "stratified" in report
+    section = report.split("## APT-RL against fine-tuning, the unchanged source and SAC")[1]
+    t1_row = next(line for line in section.splitlines() if line.startswith(f"| {DAMPING[0]} | "))
+    assert t1_row.endswith("(better) |") and t1_row.count("–") == 2  # no fine-tuning ran
 
 
 def test_a_report_without_default_cells_still_has_its_figures(tmp_path):

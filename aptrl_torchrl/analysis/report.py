@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims
+from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
 from aptrl_torchrl.analysis.report_figures import (
     curves_figure,
@@ -86,6 +86,32 @@ def task_table(results: ExperimentResults, task: str) -> list[str]:
 def shared_tasks(results: ExperimentResults, algorithms: Sequence[str]) -> list[str]:
     """The tasks on which every one of `algorithms` ran."""
     return [t for t in results.tasks if set(algorithms) <= set(results.algorithms(t))]
+
+
+def transfer_section(results: ExperimentResults) -> list[str]:
+    """APT-RL's AUC against fine-tuning, the unchanged source and scratch SAC, target by
+    target, each difference with its CI and outcome (`claims.outcome`)."""
+    bases = ("finetune", "zeroshot", "sac")
+    tasks = [t for t in results.tasks if "apt" in results.algorithms(t)]
+    if not tasks:
+        return []
+    lines = [
+        "## APT-RL against fine-tuning, the unchanged source and SAC",
+        "",
+        "AUC difference of the seed means, `apt` minus each baseline, with its 95% CI and the "
+        f"outcome (not worse: the CI reaches 0 and its lower end is above -{MARGIN:.0%} of the "
+        "baseline's mean |AUC|).",
+        "",
+        "| target | apt - fine-tuning | apt - zero-shot | apt - SAC |",
+        "|---|---|---|---|",
+    ]
+    for task in tasks:
+        cells = []
+        for base in bases:
+            d = difference(results, task, "apt", base)
+            cells.append("–" if d is None else f"{d.format()} ({outcome(d)})")
+        lines.append(f"| {task} | " + " | ".join(cells) + " |")
+    return [*lines, ""]
 
 
 def aggregate_section(results: ExperimentResults, folder: Path) -> list[str]:
@@ -389,6 +415,7 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     lines += ["", "## Final return and AUC per target", ""]
     for task in results.tasks:
         lines += [f"### {task}", "", *task_table(results, task), ""]
+    lines += transfer_section(results)
     lines += aggregate_section(results, folder)
     if similarity is not None:
         for family_name, table in similarity.groupby("family"):
