@@ -77,11 +77,23 @@ def test_sac_writes_a_run_folder(sac_runs):
     [
         ("halfcheetah", "halfcheetah/damping/T1", []),  # tau live: scratch SAC in lockstep
         ("halfcheetah", "halfcheetah/damping/T4", ["fast=false"]),  # both eager
-        ("ant", "ant/legs/T1", ["loss.sync_source=false", "tau.mode=off"]),
-        ("halfcheetah", "halfcheetah/reward/T1", ["loss.beta=0.5", "loss.advantage=q"]),
-        ("halfcheetah", "halfcheetah/damping/T2", ["loss.source_critic=shared", "tau.mode=off"]),
+        ("ant", "ant/legs/T1", ["loss.sync_source=false", "loss.advantage=soft", "tau.mode=off"]),
+        (
+            "halfcheetah",
+            "halfcheetah/reward/T1",
+            ["loss.beta=0.5", "loss.advantage=q", "tau.mode=off"],
+        ),
+        (
+            "halfcheetah",
+            "halfcheetah/damping/T2",
+            ["preset=paper", "tau.mode=off"],
+        ),  # shared critic
         ("halfcheetah", "halfcheetah/damping/T2", ["fast=false", "tau.mode=off"]),
-        ("halfcheetah", "halfcheetah/damping/T3", ["preset=authors", "loss.beta_reduction=sample"]),
+        (
+            "halfcheetah",
+            "halfcheetah/damping/T3",
+            ["preset=authors", "loss.beta_reduction=sample", "tau.mode=off"],
+        ),
         ("ant", "ant/legs/T3", ["tau.mode=off"]),
         ("humanoid", "humanoid/body/T4", ["tau.mode=off"]),
     ],
@@ -99,6 +111,11 @@ def test_apt_runs_from_a_source_checkpoint(sac_runs, tmp_path, robot, target, op
     assert "source_eval_return_end" in stdout
     assert "mean_beta" in stdout
     assert ("tau_return" in stdout) == ("tau.mode=off" not in options)
+    deployed = {float(r["deployed_source"]) for r in rows}
+    if {"preset=paper", "preset=authors"} & set(options):
+        assert deployed == {0.0}  # the paper's and the authors' target actor
+    else:
+        assert deployed <= {0.0, 1.0}  # the default: by the training frames' returns
     if "tau.mode=off" not in options:
         scratch = read_metrics(tmp_path / "scratch")
         assert [r["frames"] for r in scratch] == [r["frames"] for r in rows]

@@ -191,7 +191,8 @@ class APTLoss(SACLoss):
         if advantage == "worth" and (not own or beta_grad):
             raise ValueError(
                 "advantage='worth' measures the source under its own critic: it needs "
-                "sync_source=True and source_critic='own', and beta_grad=False."
+                "sync_source=True, source_critic='own' and beta_grad=False; with other "
+                "options choose another advantage (e.g. 'soft', the paper's eq. eq:adv)."
             )
         if own and source_qvalue_network is None:
             raise ValueError(
