@@ -182,6 +182,52 @@ def test_the_return_guard_caps_beta_alike_in_both_paths(measured):
     torch.testing.assert_close(out["beta"], expected)
 
 
+def test_a_sequential_step_is_the_eager_sequential_step():
+    """`update_order="sequential"`: one Adam step per stage, each stage computed after the
+    previous ones; the fused step gives the torchrl loss's weights (same noise per stage), its
+    first stage (the source critic) moves as in a parallel step, its last (the target actor,
+    against the updated source and critic) does not."""
+    from aptrl_torchrl.run.updaters import gradient_step
+
+    batch = random_batch(32, seed=4)
+    eager_loss, fused_loss, parallel_loss = (
+        make_loss("apt", update_order=order) for order in ("sequential", "sequential", "parallel")
+    )
+    optimizer = torch.optim.Adam(eager_loss.parameters(), lr=1e-3)
+    stages: list[list[torch.Tensor]] = []
+    original = eager_loss.forward
+
+    def forward_recording(tensordict):
+        draws: list[torch.Tensor] = []
+        with recorded_noise(draws):
+            out = original(tensordict.clone())
+        stages.append(draws)
+        return out
+
+    eager_loss.forward = forward_recording
+    gradient_step(eager_loss, batch, optimizer, None)
+    assert len(stages) == 4 and int(eager_loss.num_updates) == 1
+    fused = FusedUpdate([fused_loss], lr=1e-3, alpha_lr=1e-3)
+    fused.step(batch.unsqueeze(0), noise=[[d.unsqueeze(0) for d in s] for s in stages])
+    fused.write_back()
+    for key, value in eager_loss.state_dict().items():
+        if "target" not in key:  # the Polyak update is the updater's, after the stages
+            torch.testing.assert_close(fused_loss.state_dict()[key], value, atol=1e-6, rtol=1e-5)
+    parallel = FusedUpdate([parallel_loss], lr=1e-3, alpha_lr=1e-3)
+    parallel.step(batch.unsqueeze(0), noise=[d.unsqueeze(0) for d in stages[0]])
+    parallel.write_back()
+    for name in ("source_qvalue_network_params", "actor_network_params"):
+        same = [
+            torch.allclose(a, b, atol=1e-7)
+            for a, b in zip(
+                getattr(parallel_loss, name).values(True, True),
+                getattr(fused_loss, name).values(True, True),
+                strict=True,
+            )
+        ]
+        assert all(same) == (name == "source_qvalue_network_params"), name
+
+
 @pytest.mark.parametrize("loss_function", ["l2", "smooth_l1"])
 @pytest.mark.parametrize("bounds", [(-1.0, 1.0), (-0.4, 2.0)])
 def test_fused_equals_sac_loss(bounds, loss_function):

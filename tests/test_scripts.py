@@ -76,7 +76,7 @@ def test_sac_writes_a_run_folder(sac_runs):
     "robot, target, options",
     [
         ("halfcheetah", "halfcheetah/damping/T1", []),  # tau live: scratch SAC in lockstep
-        ("halfcheetah", "halfcheetah/damping/T4", ["fast=false"]),  # both eager
+        ("halfcheetah", "halfcheetah/damping/T4", ["fast=false", "loss.update_order=sequential"]),
         ("ant", "ant/legs/T1", ["loss.sync_source=false", "loss.advantage=soft", "tau.mode=off"]),
         (
             "halfcheetah",

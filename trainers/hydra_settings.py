@@ -51,6 +51,7 @@ APT_OPTIONS = (
     "source_critic",
     "source_update_start",
     "return_guard",
+    "update_order",
 )
 
 

@@ -58,6 +58,16 @@ from . import functional as F
 
 BETA_MODES = ("advantage",)
 SOURCE_CRITICS = ("shared", "own")
+UPDATE_ORDERS = ("parallel", "sequential")
+# `update_order="sequential"`, the authors' code: one optimiser step per stage, each stage's
+# losses computed after the previous stages' steps (the source critic, the source actor, the
+# target critic, then the target actor against the updated source and critic)
+SEQUENTIAL_STAGES = (
+    ("loss_source_qvalue",),
+    ("loss_source_actor",),
+    ("loss_qvalue",),
+    ("loss_actor", "loss_transfer", "loss_alpha"),
+)
 
 
 def tanh_normal_log_prob(dist, action: Tensor, eps: float = 1e-6) -> Tensor:
@@ -131,6 +141,11 @@ class APTLoss(SACLoss):
             from its training frames (the source's recent reward per step minus the target
             actor's, `EpisodeLedger.source_rate_gap`): a critic that still rates an
             adversarial source by the source task's values cannot pull pi_phi toward it.
+        update_order: how an updater applies the terms. ``"parallel"`` (default, the paper's
+            Algorithm 1): one gradient step on their sum. ``"sequential"`` (the authors'
+            code): one step per stage of `SEQUENTIAL_STAGES`, each computed after the
+            previous stages' steps; `num_updates` then counts one update per round of stages
+            (`count_update`).
         **sac_kwargs: any `SACLoss` option (``alpha_init``, ``fixed_alpha``, ...).
 
     The forward returns ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
@@ -173,6 +188,7 @@ class APTLoss(SACLoss):
         source_update_start: int = 0,
         log_prob_eps: float = 1e-6,
         return_guard: bool = False,
+        update_order: str = "parallel",
         **sac_kwargs,
     ) -> None:
         if isinstance(beta, str) and beta not in BETA_MODES:
@@ -183,6 +199,7 @@ class APTLoss(SACLoss):
         _check_choice("j2", j2, F.J2_FORMS)
         _check_choice("beta_reduction", beta_reduction, F.BETA_REDUCTIONS)
         _check_choice("source_critic", source_critic, SOURCE_CRITICS)
+        _check_choice("update_order", update_order, UPDATE_ORDERS)
         if not beta_max > 0:
             raise ValueError(f"beta_max must be > 0, got {beta_max}.")
         if source_update_start < 0:
@@ -217,6 +234,7 @@ class APTLoss(SACLoss):
             return_guard,
         )
         self.sync_source = sync_source
+        self.update_order = update_order
         self.source_critic = source_critic
         self.own_source_critic = own
         self.source_update_start = int(source_update_start)
@@ -379,6 +397,10 @@ class APTLoss(SACLoss):
         return loss if started else loss * 0.0
 
     # -- forward --------------------------------------------------------------------------
+    def count_update(self) -> None:
+        """One more update on the delayed source update's clock (`num_updates`)."""
+        self.num_updates += 1
+
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         if self.reduction != "mean":
             raise NotImplementedError("APTLoss supports reduction='mean' only.")
@@ -436,8 +458,8 @@ class APTLoss(SACLoss):
         )
         out["loss_transfer"] = (beta * cross_entropy).mean()
         q_gap, log_prob_gap = F.advantage_parts(q_pi, pi.log_prob, q_mu, mu.log_prob)
-        if torch.is_grad_enabled():
-            self.num_updates += 1
+        if torch.is_grad_enabled() and self.update_order == "parallel":
+            self.count_update()
         out.update(
             alpha=self._alpha,
             entropy=-pi.log_prob.detach().mean(),

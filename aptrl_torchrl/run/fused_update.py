@@ -39,7 +39,7 @@ from torchrl.objectives import SACLoss
 from torchrl.objectives.value import TD0Estimator
 
 from ..objectives import functional as F
-from ..objectives.apt_loss import APTLoss
+from ..objectives.apt_loss import SEQUENTIAL_STAGES, APTLoss
 
 
 def _linear_leaves(params: TensorDictBase, single: bool) -> list[tuple[Tensor, Tensor]]:
@@ -128,7 +128,13 @@ def action_box(actor: nn.Module) -> tuple[Tensor, Tensor]:
 
 
 # APTLoss options that every run of one ensemble must share
-APT_OPTIONS = ("transfer", "sync_source", "own_source_critic", "source_update_start")
+APT_OPTIONS = (
+    "transfer",
+    "sync_source",
+    "own_source_critic",
+    "source_update_start",
+    "update_order",
+)
 # each ensemble of `FusedUpdate` and the loss parameters it mirrors (targets are buffers)
 NETWORKS = {
     "actor": "actor_network_params",
@@ -485,6 +491,24 @@ class FusedUpdate(nn.Module):
                 differentiable=options.beta_grad,
             )
 
+    def _keep_grads_of(self, stage: Sequence[str]) -> None:
+        """Drop the gradients of every parameter that `stage`'s terms do not train."""
+        owners = {
+            "loss_source_qvalue": ["source_critic"],
+            "loss_source_actor": ["source"],
+            "loss_qvalue": ["critic"],
+            "loss_actor": ["actor"],
+            "loss_transfer": ["actor"],
+        }
+        kept = {id(self.log_alpha)} if "loss_alpha" in stage else set()
+        for key in stage:
+            for name in owners.get(key, []):
+                kept |= {id(w) for w in getattr(self, name).weights()}
+        for group in self.optimizer.param_groups:
+            for p in group["params"]:
+                if id(p) not in kept:
+                    p.grad = None
+
     @torch.no_grad()
     def clip_per_run(self, max_norm: float) -> Tensor:
         """Scale each run's gradients to total norm <= `max_norm`; the runs' norms [K].
@@ -508,14 +532,34 @@ class FusedUpdate(nn.Module):
     def step(
         self, batch: TensorDictBase | Mapping, noise: Sequence[Tensor] | None = None
     ) -> TensorDict:
-        """Losses, one backward, one Adam step and the Polyak updates; detached losses [K]."""
-        out = self(batch, noise)
-        total = sum(v.sum() for key, v in out.items() if key.startswith("loss_"))
-        self.optimizer.zero_grad(set_to_none=True)
-        total.backward()
-        if self.grad_clip is not None:
-            self.clip_per_run(self.grad_clip)
-        self.optimizer.step()
+        """Losses, one backward, one Adam step and the Polyak updates; detached losses [K].
+
+        With ``update_order="sequential"`` (APT-RL), one backward and Adam step per stage of
+        `SEQUENTIAL_STAGES`, each stage's losses computed after the previous stages' steps, as
+        `updaters.gradient_step` does for a torchrl loss; `noise` then holds one list of
+        draws per stage."""
+        sequential = self.apt and self.update_order == "sequential"
+        stages = list(SEQUENTIAL_STAGES) if sequential else [None]
+        noises = list(noise) if sequential and noise is not None else [noise] * len(stages)
+        terms: dict[str, Tensor] = {}
+        for stage, stage_noise in zip(stages, noises, strict=True):
+            out = self(batch, stage_noise)
+            keys = [
+                k for k in out.keys() if k.startswith("loss_") and (stage is None or k in stage)
+            ]
+            if not keys:
+                continue
+            self.optimizer.zero_grad(set_to_none=True)
+            sum(out[k].sum() for k in keys).backward()
+            if stage is not None:  # the 2K-member actor call gives the other actor zeros,
+                self._keep_grads_of(stage)  # which Adam's momentum would turn into steps
+            if self.grad_clip is not None:
+                self.clip_per_run(self.grad_clip)
+            self.optimizer.step()
+            terms.update({k: out[k].detach() for k in keys})
+        out = out.detach()
+        for key, value in terms.items():
+            out[key] = value
         with torch.no_grad():
             torch._foreach_lerp_(
                 self.target_critic.weights(), self.critic.weights(), self.target_update_rate

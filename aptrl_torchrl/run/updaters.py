@@ -24,6 +24,7 @@ from torchrl.objectives import SoftUpdate
 
 from ..objectives import APTLoss
 from ..objectives import functional as F
+from ..objectives.apt_loss import SEQUENTIAL_STAGES
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
 from .run import Run
@@ -59,6 +60,38 @@ class Updater(Protocol):
 
     def load_state_dict(self, state: dict) -> None:
         """Continue from `state`, after the runs' own states were loaded."""
+
+
+def gradient_step(
+    loss: torch.nn.Module, batch: TensorDictBase, optimizer, grad_clip: float | None
+) -> TensorDictBase:
+    """One update of a torchrl loss: one Adam step on the sum of its ``loss_*`` terms, or,
+    for an `APTLoss` with ``update_order="sequential"``, one step per stage of
+    `SEQUENTIAL_STAGES` (each stage's terms computed after the previous stages' steps; a
+    parameter without a gradient is left as it is). The detached outputs, each term as its
+    own stage computed it."""
+    stages = [None]
+    if isinstance(loss, APTLoss) and loss.update_order == "sequential":
+        stages = list(SEQUENTIAL_STAGES)
+    terms: dict[str, Tensor] = {}
+    for stage in stages:
+        losses = loss(batch)
+        keys = [k for k in losses.keys() if k.startswith("loss_") and (stage is None or k in stage)]
+        if not keys:
+            continue
+        optimizer.zero_grad(set_to_none=True)
+        sum(losses[k] for k in keys).backward()
+        if grad_clip is not None:
+            params = [p for g in optimizer.param_groups for p in g["params"]]
+            torch.nn.utils.clip_grad_norm_(params, grad_clip)
+        optimizer.step()
+        terms.update({k: losses[k].detach() for k in keys})
+    if len(stages) > 1:
+        loss.count_update()
+    losses = losses.detach()
+    for key, value in terms.items():
+        losses[key] = value
+    return losses
 
 
 def random_actions(runs: Sequence[Run], spec) -> Tensor:
@@ -176,16 +209,9 @@ class EagerUpdater(_OffPolicy):
             with run.rng.active():
                 for _ in range(self.updates_per_batch):
                     safe_point()
-                    losses = run.loss(run.buffer.sample())
-                    loss = sum(v for k, v in losses.items() if k.startswith("loss_"))
-                    optimizer.zero_grad(set_to_none=True)
-                    loss.backward()
-                    if self.grad_clip is not None:
-                        params = [p for g in optimizer.param_groups for p in g["params"]]
-                        torch.nn.utils.clip_grad_norm_(params, self.grad_clip)
-                    optimizer.step()
+                    batch = run.buffer.sample()
+                    losses = gradient_step(run.loss, batch, optimizer, self.grad_clip)
                     target.step()
-                    losses = losses.detach()
                     total = losses if total is None else total + losses
             out.append(total / max(self.updates_per_batch, 1))
         return out

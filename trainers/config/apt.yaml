@@ -24,6 +24,8 @@ loss:
   source_update_start: 0  # J1(psi) starts after this many updates (delayed source update)
   return_guard: true      # beta <= exp(the source's measured reward per step minus the
                           # target actor's) (design section 13) | false
+  update_order: parallel  # parallel: one step on all terms (Algorithm 1) | sequential: the
+                          # authors' order, source critic, source actor, critic, actor
 optim:
   source_lr: 3.0e-4       # alpha_S of Algorithm 1
 tau:                      # relative transfer performance against scratch SAC
