@@ -354,3 +354,15 @@ def test_gradient_clipping_is_per_run_as_clip_grad_norm():
             torch.testing.assert_close(p.grad.reshape(2, -1)[k], ref.grad)
     clipped = [torch.cat([p.grad.reshape(2, -1)[k] for p in params]).norm() for k in range(2)]
     assert max(clipped) <= max_norm * (1 + 1e-5) and min(clipped) == pytest.approx(min(per_run))
+
+
+def test_a_subclass_of_the_losses_is_refused():
+    """A subclass may change the objective, which the fused math would silently ignore."""
+
+    class MyAPTLoss(APTLoss):
+        pass
+
+    loss = make_loss("apt")
+    loss.__class__ = MyAPTLoss
+    with pytest.raises(TypeError, match="not a subclass"):
+        FusedUpdate([loss], lr=3e-4, alpha_lr=3e-4)

@@ -246,8 +246,11 @@ class FusedUpdate(nn.Module):
     def _check(losses: Sequence[SACLoss]) -> None:
         """Refuse what the fast path cannot compute exactly (rather than ignore it)."""
         kinds = {type(loss) for loss in losses}
-        if len(kinds) != 1 or not issubclass(kinds.pop(), SACLoss):
-            raise TypeError("FusedUpdate needs K losses of one class (SACLoss or APTLoss).")
+        if len(kinds) != 1 or kinds.pop() not in (SACLoss, APTLoss):
+            raise TypeError(  # a subclass may change the objective, which would be ignored
+                "FusedUpdate needs K losses of exactly one class, SACLoss or APTLoss (not a "
+                "subclass); use fast=false for others."
+            )
         first = losses[0]
         shared = ["loss_function", "min_log_alpha", "max_log_alpha", "value_estimator.gamma"]
         if isinstance(first, APTLoss):
