@@ -105,3 +105,13 @@ def test_seed_summary():
     one = summarize_seeds([4.0])
     assert one.mean == 4.0 and one.std == 0.0 and math.isnan(one.ci_low)
     assert summarize_seeds([1.0, NEVER]).mean == math.inf
+
+
+@pytest.mark.parametrize("n", [1, 2, 4, 5, 7, 10])
+def test_interquartile_mean_is_scipys_trimmed_mean(n):
+    from scipy import stats
+
+    from aptrl_torchrl.analysis.measures import interquartile_mean
+
+    x = np.random.default_rng(n).normal(size=n) * 100
+    assert interquartile_mean(x) == pytest.approx(float(stats.trim_mean(x, 0.25)))

@@ -203,7 +203,7 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
     uninterrupted run's (bit for bit eager; within float rounding fused), with no row lost or
     repeated."""
     options = [*TINY, "collector.total_frames=500", "eval.interval=100"]
-    options += [f"fast={str(fast).lower()}", "seeds=[0,1]"]
+    options += [f"fast={str(fast).lower()}", "seeds=[0,1]"]  # two runs in one driver
     script = [sys.executable, str(ROOT / "trainers" / "sac.py"), *options]
     straight, killed = tmp_path / "straight", tmp_path / "killed"
     subprocess.run(

@@ -29,7 +29,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 NEVER = float("inf")
 MEASURES = ("return", "auc", "n_threshold", "n_asymptote")
@@ -162,6 +161,13 @@ class SeedSummary:
     n: int
 
 
+def interquartile_mean(x: np.ndarray) -> float:
+    """The mean of the middle half: int(n / 4) values cut from each end of the sorted values,
+    as `scipy.stats.trim_mean(x, 0.25)`."""
+    cut = int(0.25 * x.size)
+    return float(np.sort(x)[cut : x.size - cut].mean())
+
+
 def summarize_seeds(values: Sequence[float], seed: int = 0, resamples: int = 2000) -> SeedSummary:
     """Across-seed statistics; the CI is scipy's percentile bootstrap (NaN for one seed).
 
@@ -175,6 +181,8 @@ def summarize_seeds(values: Sequence[float], seed: int = 0, resamples: int = 200
         std = float(x.std(ddof=1)) if x.size > 1 else 0.0
     low = high = float("nan")
     if x.size > 1 and np.all(np.isfinite(x)) and std > 0:
+        from scipy import stats  # here: scipy.stats costs every script a second to import
+
         ci = stats.bootstrap(
             (x,),
             np.mean,
@@ -186,5 +194,5 @@ def summarize_seeds(values: Sequence[float], seed: int = 0, resamples: int = 200
         low, high = float(ci.low), float(ci.high)
     elif x.size > 1 and np.all(np.isfinite(x)):
         low = high = float(x.mean())
-    iqm = float(stats.trim_mean(x, 0.25)) if np.all(np.isfinite(x)) else float(np.mean(x))
+    iqm = interquartile_mean(x) if np.all(np.isfinite(x)) else float(np.mean(x))
     return SeedSummary(float(np.mean(x)), std, low, high, iqm, int(x.size))

@@ -241,10 +241,12 @@ class Run:
 
     def save_checkpoint(self, row: dict[str, float]) -> None:
         """The deployed policy (`deploy`) at `row`'s evaluation, with its critic."""
-        actor, critic, deployed = self.actor, self.critic_params, "target"
+        actor, critic, deployed, critic_of = self.actor, self.critic_params, "target", "target"
         if row.get("deployed_source"):
             actor, deployed = self.source_actor, "source"
-            critic = getattr(self.loss, "source_qvalue_network_params", None)
+            own = getattr(self.loss, "source_qvalue_network_params", None)
+            if own is not None:  # a source trained without its own critic keeps the target's
+                critic, critic_of = own, "source"
         hidden = actor_network_widths(actor)[1:-1]  # the actor's own (a source's may differ)
         save_checkpoint(
             self.folder / "checkpoint.pt",
@@ -257,6 +259,7 @@ class Run:
                 "algorithm": self.algorithm,
                 "seed": self.seed,
                 "deployed": deployed,
+                "critic_of": critic_of,
                 **self.metadata,
                 **row,
             },
