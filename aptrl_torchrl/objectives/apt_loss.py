@@ -70,6 +70,16 @@ SEQUENTIAL_STAGES = (
 )
 
 
+def update_stages(update_order: str) -> list[tuple[str, ...] | None]:
+    """The stages of one update: `SEQUENTIAL_STAGES`, or one stage of every term (None)."""
+    return list(SEQUENTIAL_STAGES) if update_order == "sequential" else [None]
+
+
+def stage_keys(keys, stage: tuple[str, ...] | None) -> list[str]:
+    """The ``loss_*`` keys among `keys` that `stage` trains (None: all of them)."""
+    return [k for k in keys if k.startswith("loss_") and (stage is None or k in stage)]
+
+
 def tanh_normal_log_prob(dist, action: Tensor, eps: float = 1e-6) -> Tensor:
     """log pi(a|s) of a torchrl `TanhNormal` at a given action, finite at the box's edges
     (`functional.tanh_normal_log_prob_at`); inside the box it equals `dist.log_prob(action)`."""

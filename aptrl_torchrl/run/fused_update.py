@@ -39,7 +39,7 @@ from torchrl.objectives import SACLoss
 from torchrl.objectives.value import TD0Estimator
 
 from ..objectives import functional as F
-from ..objectives.apt_loss import SEQUENTIAL_STAGES, APTLoss
+from ..objectives.apt_loss import APTLoss, stage_keys, update_stages
 
 
 def _linear_leaves(params: TensorDictBase, single: bool) -> list[tuple[Tensor, Tensor]]:
@@ -135,6 +135,14 @@ APT_OPTIONS = (
     "source_update_start",
     "update_order",
 )
+# the ensembles each loss term trains (`update_order="sequential"` steps them stage by stage)
+TRAINED_BY = {
+    "loss_source_qvalue": ("source_critic",),
+    "loss_source_actor": ("source",),
+    "loss_qvalue": ("critic",),
+    "loss_actor": ("actor",),
+    "loss_transfer": ("actor",),
+}
 # each ensemble of `FusedUpdate` and the loss parameters it mirrors (targets are buffers)
 NETWORKS = {
     "actor": "actor_network_params",
@@ -496,16 +504,9 @@ class FusedUpdate(nn.Module):
 
     def _keep_grads_of(self, stage: Sequence[str]) -> None:
         """Drop the gradients of every parameter that `stage`'s terms do not train."""
-        owners = {
-            "loss_source_qvalue": ["source_critic"],
-            "loss_source_actor": ["source"],
-            "loss_qvalue": ["critic"],
-            "loss_actor": ["actor"],
-            "loss_transfer": ["actor"],
-        }
         kept = {id(self.log_alpha)} if "loss_alpha" in stage else set()
         for key in stage:
-            for name in owners.get(key, []):
+            for name in TRAINED_BY.get(key, ()):
                 kept |= {id(w) for w in getattr(self, name).weights()}
         for group in self.optimizer.param_groups:
             for p in group["params"]:
@@ -541,15 +542,12 @@ class FusedUpdate(nn.Module):
         `SEQUENTIAL_STAGES`, each stage's losses computed after the previous stages' steps, as
         `updaters.gradient_step` does for a torchrl loss; `noise` then holds one list of
         draws per stage."""
-        sequential = self.apt and self.update_order == "sequential"
-        stages = list(SEQUENTIAL_STAGES) if sequential else [None]
-        noises = list(noise) if sequential and noise is not None else [noise] * len(stages)
+        stages = update_stages(self.update_order if self.apt else "parallel")
+        noises = list(noise) if len(stages) > 1 and noise is not None else [noise] * len(stages)
         terms: dict[str, Tensor] = {}
         for stage, stage_noise in zip(stages, noises, strict=True):
             out = self(batch, stage_noise)
-            keys = [
-                k for k in out.keys() if k.startswith("loss_") and (stage is None or k in stage)
-            ]
+            keys = stage_keys(out.keys(), stage)
             if not keys:
                 continue
             self.optimizer.zero_grad(set_to_none=True)
@@ -560,9 +558,7 @@ class FusedUpdate(nn.Module):
                 self.clip_per_run(self.grad_clip)
             self.optimizer.step()
             terms.update({k: out[k].detach() for k in keys})
-        out = out.detach()
-        for key, value in terms.items():
-            out[key] = value
+        out = out.detach().update(terms)
         with torch.no_grad():
             torch._foreach_lerp_(
                 self.target_critic.weights(), self.critic.weights(), self.target_update_rate

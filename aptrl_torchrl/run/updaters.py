@@ -24,7 +24,7 @@ from torchrl.objectives import SoftUpdate
 
 from ..objectives import APTLoss
 from ..objectives import functional as F
-from ..objectives.apt_loss import SEQUENTIAL_STAGES
+from ..objectives.apt_loss import stage_keys, update_stages
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
 from .run import Run
@@ -70,13 +70,11 @@ def gradient_step(
     `SEQUENTIAL_STAGES` (each stage's terms computed after the previous stages' steps; a
     parameter without a gradient is left as it is). The detached outputs, each term as its
     own stage computed it."""
-    stages = [None]
-    if isinstance(loss, APTLoss) and loss.update_order == "sequential":
-        stages = list(SEQUENTIAL_STAGES)
+    stages = update_stages(loss.update_order if isinstance(loss, APTLoss) else "parallel")
     terms: dict[str, Tensor] = {}
     for stage in stages:
         losses = loss(batch)
-        keys = [k for k in losses.keys() if k.startswith("loss_") and (stage is None or k in stage)]
+        keys = stage_keys(losses.keys(), stage)
         if not keys:
             continue
         optimizer.zero_grad(set_to_none=True)
@@ -88,10 +86,7 @@ def gradient_step(
         terms.update({k: losses[k].detach() for k in keys})
     if len(stages) > 1:
         loss.count_update()
-    losses = losses.detach()
-    for key, value in terms.items():
-        losses[key] = value
-    return losses
+    return losses.detach().update(terms)
 
 
 def random_actions(runs: Sequence[Run], spec) -> Tensor:
