@@ -2,6 +2,7 @@
 
     python benchmarks/update.py --threads 1 --rounds 7 --steps 100
     python benchmarks/update.py --threads 2 --ensemble 1,2,4,8    # K runs in one ensemble
+    python benchmarks/update.py --threads 1 --orders 5            # update_order, K=5 runs
 
 "FusedAPT" is the trainers' fast path (`aptrl_torchrl.run.fused_update.FusedUpdate`, `fast=true`)
 on one run; with `--ensemble`, K APT runs share one `FusedUpdate` and the table gives the total
@@ -117,7 +118,7 @@ def make_plain_sac_update(hidden: tuple[int, ...]):
     return update
 
 
-def make_loss(name: str, hidden: tuple[int, ...]) -> SACLoss:
+def make_loss(name: str, hidden: tuple[int, ...], **apt_options) -> SACLoss:
     spec = Bounded(-1.0, 1.0, shape=(ACT,))
     actor, critic = make_actor(OBS, spec, hidden), make_critic(OBS, ACT, hidden)
     options = {"action_spec": spec, "loss_function": "l2", "delay_qvalue": True}
@@ -125,13 +126,16 @@ def make_loss(name: str, hidden: tuple[int, ...]) -> SACLoss:
         loss = SACLoss(actor, critic, **options)
     else:
         source, source_critic = make_actor(OBS, spec, hidden), make_critic(OBS, ACT, hidden)
-        loss = APTLoss(actor, critic, source, source_qvalue_network=source_critic, **options)
+        loss = APTLoss(
+            actor, critic, source, source_qvalue_network=source_critic, **apt_options, **options
+        )
     loss.make_value_estimator(gamma=0.99)
     return loss
 
 
-def make_fused_update(hidden: tuple[int, ...], runs: int = 1):
-    fused = FusedUpdate([make_loss("APTLoss", hidden) for _ in range(runs)], lr=3e-4, alpha_lr=3e-4)
+def make_fused_update(hidden: tuple[int, ...], runs: int = 1, update_order: str = "parallel"):
+    losses = [make_loss("APTLoss", hidden, update_order=update_order) for _ in range(runs)]
+    fused = FusedUpdate(losses, lr=3e-4, alpha_lr=3e-4)
 
     def update(batch: TensorDict) -> None:
         fused.step(batch.expand(runs, *batch.shape))
@@ -180,12 +184,16 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=100, help="updates per round and variant")
     parser.add_argument("--settings", default="ab")
     parser.add_argument("--ensemble", default="", help="comma-separated K, e.g. 1,2,4,8")
+    parser.add_argument("--orders", type=int, default=0, help="K runs: parallel vs sequential")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     warnings.filterwarnings("ignore")
     print(f"threads={args.threads} rounds={args.rounds} steps/round={args.steps}")
     if args.ensemble:
         ensemble_table(args, [int(k) for k in args.ensemble.split(",")])
+        return
+    if args.orders:
+        orders_table(args, args.orders)
         return
     variants = ("SACLoss", "APTLoss", "FusedAPT", "PlainSAC")
     print(f"{'setting':<8}{'variant':<10}{'updates/s':>10}{'vs SACLoss':>12}{'vs PlainSAC':>13}")
@@ -210,6 +218,20 @@ def ensemble_table(args, ks: list[int]) -> None:
         base = rates[ks[0]] * ks[0]
         for k, rate in rates.items():
             print(f"({setting}){'':<5}{k:>3}{rate:>10.1f}{rate * k:>11.1f}{rate * k / base:>8.2f}x")
+
+
+def orders_table(args, k: int) -> None:
+    """K fused APT runs' steps/s under `update_order="sequential"` (one Adam step per stage,
+    the authors' order) against ``"parallel"`` (one step)."""
+    print(f"{'setting':<8}{'order':<12}{'steps/s':>10}{'vs parallel':>13}")
+    for setting in args.settings:
+        hidden, batch_size = SETTINGS[setting]
+        updates = {
+            order: make_fused_update(hidden, k, order) for order in ("parallel", "sequential")
+        }
+        rates = interleaved_rates(updates, make_batch(batch_size), args.rounds, args.steps)
+        for order, rate in rates.items():
+            print(f"({setting}){'':<5}{order:<12}{rate:>10.1f}{rate / rates['parallel']:>12.2f}x")
 
 
 if __name__ == "__main__":

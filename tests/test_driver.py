@@ -317,3 +317,65 @@ def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
         assert run.evaluate(target, source)["eval_return"] == deployed.mean().item()
     with pytest.raises(ValueError, match="no source actor"):
         sac_run(tmp_path / "sac", 0, behaviour="worth")
+
+
+def init_target_run(folder: Path, source: Path, init_target: str) -> Run:
+    """An APT-RL run whose target actor starts by `init_target`, with learning rates so small
+    that its first update round leaves the weights where they start."""
+    env = make_env(TASK, seed=0)
+    torch.manual_seed(0)
+    loss, actor = build_apt_loss(env, source, SAC)
+    tiny = OptimSettings(lr=1e-12, alpha_lr=1e-12, batch_size=16, buffer_size=10_000)
+    run_settings = replace(
+        settings(0, total_frames=150, source_frames=50), optim=tiny, init_target=init_target
+    )
+    return Run(run_settings, folder, loss, actor, env=env, source_actor=loss.source_actor_network)
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_the_target_actor_and_critic_start_as_the_sources(tmp_path, fast):
+    """`init_target="source"`: at the first update the target actor holds the source actor's
+    weights and the target critic (and its delayed copy) the source's own critic's."""
+    source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt", hidden=SAC.hidden)
+    scratch = init_target_run(tmp_path / "scratch", source, "scratch")
+    run = init_target_run(tmp_path / "run", source, "source")
+    assert (scratch.target_from_source, run.target_from_source) == (None, None)
+    result = Driver([make_updater([run], fast)], progress_bar=False).train()[0]
+    loss = run.loss
+    for target, own in (
+        (loss.actor_network_params, loss.source_actor_network_params),
+        (loss.qvalue_network_params, loss.source_qvalue_network_params),
+        (loss.target_qvalue_network_params, loss.target_source_qvalue_network_params),
+    ):
+        for key, value in target.items(True, True):
+            torch.testing.assert_close(value.data, own.get(key).data, atol=1e-6, rtol=0)
+    fresh, its_source = (  # a scratch target differs from its source
+        scratch.loss.actor_network_params,
+        scratch.loss.source_actor_network_params,
+    )
+    differs = fresh.apply(lambda x, y: (x - y).abs().max(), its_source)
+    assert max(v.item() for v in differs.values(True, True)) > 0.01
+    assert result.summary["target_from_source"] is True
+
+
+def test_an_adversarial_source_is_not_copied_into_the_target_actor(tmp_path):
+    """`init_target="guarded"`: the copy is made only where the source's warm-up frames earned
+    at least the random frames' reward per step; unmatched widths are refused."""
+    source = constant_source(tmp_path / "source.pt")  # 16x16, the target actor's widths below
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, source, SACSettings(hidden=(16, 16)))
+    guarded = replace(settings(0), init_target="guarded")
+    source_actor = loss.source_actor_network
+    run = Run(guarded, tmp_path / "run", loss, actor, env=env, source_actor=source_actor)
+    for source_reward, copied in ((-1.0, False), (0.5, True)):
+        run.ledger = EpisodeLedger()
+        run.ledger.rewards["source"].append(source_reward)
+        run.ledger.rewards["random"].append(0.0)
+        assert run.starts_from_source() is copied
+        assert run.target_from_source is copied
+    loss, actor = build_apt_loss(env, source, SAC)  # 32x32 target, 16x16 source
+    with pytest.raises(ValueError, match=r"model.hidden=\[16, 16\]"):
+        Run(guarded, tmp_path / "w", loss, actor, env=env, source_actor=loss.source_actor_network)
+    with pytest.raises(ValueError, match="no source actor"):
+        sac_loss, sac_actor = build_sac_loss(env, SAC)
+        Run(guarded, tmp_path / "sac", sac_loss, sac_actor, env=env)

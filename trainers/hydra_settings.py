@@ -259,7 +259,8 @@ def run_settings(
     actor_choice: bool = False,
 ) -> RunSettings:
     """The off-policy scripts' `RunSettings` for one seed; `actor_choice`: an APT-RL run, which
-    takes `collector.behaviour` and `deploy` (its scratch sibling keeps the target actor)."""
+    takes `collector.behaviour`, `deploy` and `init_target` (its scratch sibling keeps the
+    target actor, from scratch)."""
     optim = cfg.optim
     behaviour = cfg.collector.get("behaviour", "target") if actor_choice else "target"
     return RunSettings(
@@ -289,6 +290,7 @@ def run_settings(
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
         tracked=tuple(tracked),
         deploy=cfg.get("deploy", "target") if actor_choice else "target",
+        init_target=cfg.get("init_target", "scratch") if actor_choice else "scratch",
     )
 
 

@@ -134,6 +134,11 @@ class Run:
                 "collector.behaviour and deploy other than 'target' choose between APT-RL's "
                 f"source and target actors: {settings.algorithm} has no source actor."
             )
+        if settings.init_target != "scratch":
+            self._check_copyable(source_actor, actor)
+        # the target actor was copied from the source at the first update (`init_target`):
+        # None before that update, and for `init_target="scratch"`
+        self.target_from_source: bool | None = None
         # A_S - A_T of the last update round (None before any): who acts, what is deployed
         self.source_worth: float | None = None
         self.acting_source = False
@@ -168,6 +173,30 @@ class Run:
             settings.eval,
             None if source_actor is None else on_device(self.source_actor, self.device),
         )
+
+    def _check_copyable(self, source_actor: torch.nn.Module | None, actor: torch.nn.Module):
+        """`init_target` copies the source actor into the target actor: same widths only."""
+        if source_actor is None:
+            raise ValueError(
+                f"init_target={self.settings.init_target!r} starts the target actor from "
+                f"APT-RL's source actor: {self.settings.algorithm} has no source actor."
+            )
+        widths = actor_network_widths(source_actor), actor_network_widths(actor)
+        if widths[0] != widths[1]:
+            raise ValueError(
+                f"init_target={self.settings.init_target!r} copies the source actor (widths "
+                f"{widths[0]}) into the target actor (widths {widths[1]}): give the target "
+                f"the source's hidden widths, e.g. model.hidden={list(widths[0][1:-1])}."
+            )
+
+    def starts_from_source(self) -> bool:
+        """At the first update (`init_target`): the target actor starts as the source (and
+        records the choice in `target_from_source`)."""
+        init = self.settings.init_target
+        if init == "scratch":
+            return False
+        self.target_from_source = init == "source" or self.ledger.source_earns_more()
+        return self.target_from_source
 
     # -- what the updater and the driver report -------------------------------------------
     def record_losses(self, losses: TensorDictBase, updates: int) -> None:
@@ -294,6 +323,8 @@ class Run:
         if rows:
             summary = summarize(rows, wall, self.algorithm, s.task, s.seed, s.tracked)
         summary.update(extra or {})
+        if self.settings.init_target != "scratch":
+            summary["target_from_source"] = self.target_from_source
         summary.update(status=status, reason=reason, run_id=self.folder.name)
         self.write_summary(summary)
         if self.logger is not None:
@@ -332,6 +363,7 @@ class Run:
                 "acting_source": self.acting_source,
                 "acted": dict(self.acted),
                 "ledger": self.ledger.state_dict(),
+                "target_from_source": self.target_from_source,
             },
         }
 
@@ -361,6 +393,7 @@ class Run:
             self.source_worth, self.acting_source = choice["source_worth"], choice["acting_source"]
             self.acted = dict(choice["acted"])
             self.ledger.load_state_dict(choice["ledger"])
+            self.target_from_source = choice.get("target_from_source")
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

@@ -21,6 +21,8 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
 # who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
 BEHAVIOURS = ("target", "worth")
 DEPLOYS = ("target", "worth", "returns")
+# how APT-RL's target actor (and critic) start their updates (`RunSettings.init_target`)
+INIT_TARGETS = ("scratch", "source", "guarded")
 
 
 def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:
@@ -159,6 +161,14 @@ class RunSettings:
     target actor acted: of the random warm-up's; before any frame: the source;
     `EpisodeLedger.source_earns_more`); ``"worth"``: the source while the last update
     round's A_S - A_T is > 0 (and before any update), by the critics.
+
+    `init_target` (APT-RL only): what the target actor pi_phi is at the first update.
+    ``"scratch"``: fresh weights (the paper). ``"source"``: a copy of the source actor mu_psi,
+    and, where the source has its own critic, the target critic (and its delayed copy) a copy
+    of that critic. ``"guarded"``: ``"source"`` if the warm-up's source-acted frames earned at
+    least the reward per step of its random frames (`EpisodeLedger.source_earns_more`), else
+    ``"scratch"``: an adversarial source is not copied. Needs a source of the target actor's
+    widths.
     """
 
     task: str
@@ -171,9 +181,11 @@ class RunSettings:
     log: LogSettings = field(default_factory=LogSettings)
     tracked: tuple[str, ...] = ()
     deploy: str = "target"
+    init_target: str = "scratch"
 
     def __post_init__(self) -> None:
         _choice("deploy", self.deploy, DEPLOYS)
+        _choice("init_target", self.init_target, INIT_TARGETS)
         first = self.collect.first_update
         if self.updates_per_batch and self.collect.total_frames <= first:
             raise ValueError(

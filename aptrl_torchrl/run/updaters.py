@@ -89,6 +89,24 @@ def gradient_step(
     return losses.detach().update(terms)
 
 
+# an APTLoss's target networks and the source networks that `init_target` copies into them
+SOURCE_OF = {
+    "actor_network_params": "source_actor_network_params",
+    "qvalue_network_params": "source_qvalue_network_params",
+    "target_qvalue_network_params": "target_source_qvalue_network_params",
+}
+
+
+@torch.no_grad()
+def copy_source_into_target(loss: APTLoss) -> None:
+    """The source actor's weights into the target actor, in place; with the source's own
+    critic (`source_critic="own"`), also that critic's and its delayed copy's into the target
+    critic's (`RunSettings.init_target`)."""
+    for target, source in SOURCE_OF.items():
+        if source == "source_actor_network_params" or loss.own_source_critic:
+            getattr(loss, target).data.update_(getattr(loss, source).data)
+
+
 def random_actions(runs: Sequence[Run], spec) -> Tensor:
     """Uniform actions in the action box [K, A], each run from its own generator."""
     low, high = spec.space.low, spec.space.high
@@ -152,6 +170,17 @@ class _OffPolicy:
             run.ledger.acted("source" if run.acting_source else "target")
         return torch.tensor([run.acting_source for run in self.runs])
 
+    def start_from_source(self) -> None:
+        """Before the first update round: each run whose `init_target` asks for it
+        (`Run.starts_from_source`) gets its source actor's weights in its target actor and,
+        where the source has its own critic, that critic's (and its delayed copy's) in the
+        target critic (`copy_source_into_target`)."""
+        if self.runs[0].updates:
+            return
+        for run in self.runs:
+            if run.starts_from_source():
+                copy_source_into_target(run.loss)
+
     def source_rate_gaps(self) -> Tensor:
         """Each run's `EpisodeLedger.source_rate_gap` [K], for `APTLoss`'s return guard."""
         return torch.tensor([run.ledger.source_rate_gap() for run in self.runs])
@@ -193,6 +222,7 @@ class EagerUpdater(_OffPolicy):
         return tensordict
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
+        self.start_from_source()
         out = []
         gaps = self.source_rate_gaps()
         for run, optimizer, target, gap in zip(
@@ -302,6 +332,11 @@ class FusedUpdater(_OffPolicy):
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         if self.fused.apt:
+            copying = any(run.settings.init_target != "scratch" for run in self.runs)
+            if copying and not self.runs[0].updates:  # the copy reads and writes the losses
+                self.fused.write_back()
+                self.start_from_source()
+                self.fused.read_back()
             self.fused.source_rate_gap.copy_(self.source_rate_gaps())
         total = None
         for _ in range(self.updates_per_batch):

@@ -3,7 +3,8 @@
 # updates per 50 frames, 5 eval episodes every 1500 frames) on its four targets. The `sac`,
 # `finetune`, `zeroshot` and `apt` (the former default) cells are halfcheetah_slice1's own
 # runs, copied in (their `apt` is the former default, `preset=former_default`). The
-chosen default is `apt_worth_guarded`. Decision and numbers: docs/design.md section 13.
+# chosen default is `apt_worth_guarded`. Decision and numbers: docs/design.md section 13.
+# Candidates 4 and 5 (`apt_worth_init`, `apt_authors_sequential`) came after that choice.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
   - _self_
@@ -30,6 +31,14 @@ algorithms:
     overrides: [loss.advantage=worth, loss.return_guard=false, collector.behaviour=target,
                 deploy=target, tau.mode=off, collector.init_random_frames=2000,
                 eval.interval=1500]
+  apt_worth_init:          # candidate 4: apt_worth_guarded whose target actor and critic start
+    script: apt            # as the source's where its warm-up frames earned at least the
+    overrides: [init_target=guarded, tau.mode=off, collector.init_random_frames=2000,
+                eval.interval=1500]   # random ones' reward per step
+  apt_authors_sequential:  # candidate 5: apt_authors with the authors' update order; the
+    script: apt            # parallel reference is halfcheetah_slice1's apt_authors, copied in
+    overrides: [preset=authors, loss.update_order=sequential, tau.mode=off,
+                collector.init_random_frames=2000, eval.interval=1500, eval.episodes=5]
 grid:
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
             halfcheetah/reward/T1]
@@ -40,3 +49,8 @@ grid:
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
             halfcheetah/reward/T1]
     algorithms: [apt_worth_beta]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1, halfcheetah/damping/T4,
+            halfcheetah/damping/T2]
+    algorithms: [apt_worth_init]
+  - tasks: [halfcheetah/damping/T1, halfcheetah/reward/T1]   # 2.6x the update cost
+    algorithms: [apt_authors, apt_authors_sequential]

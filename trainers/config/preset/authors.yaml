@@ -20,6 +20,7 @@ collector:
   source_frames: 0        # their warm-up acts at random throughout
   behaviour: target       # their target actor acts ...
 deploy: target            # ... and is the policy they report
+init_target: scratch      # their target actor starts from scratch
 eval:
   interval: 1000
   episodes: 10

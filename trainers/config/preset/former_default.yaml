@@ -8,3 +8,4 @@ loss:
 collector:
   behaviour: target
 deploy: target
+init_target: scratch

@@ -17,3 +17,4 @@ collector:
   source_frames: 0
   behaviour: target
 deploy: target
+init_target: scratch
