@@ -53,4 +53,7 @@ grid:
             halfcheetah/damping/T2]
     algorithms: [apt_worth_init]
   - tasks: [halfcheetah/damping/T1, halfcheetah/reward/T1]   # 2.6x the update cost
-    algorithms: [apt_authors, apt_authors_sequential]
+    algorithms: [apt_authors_sequential]
+  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
+            halfcheetah/reward/T1]
+    algorithms: [apt_authors]     # halfcheetah_slice1's, copied in
