@@ -49,11 +49,11 @@ grid:
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
             halfcheetah/reward/T1]
     algorithms: [apt_worth_beta]
+  - tasks: [halfcheetah/damping/T1]   # 2.6x the update cost: reward T1 if the cores allow
+    algorithms: [apt_authors_sequential]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1, halfcheetah/damping/T4,
             halfcheetah/damping/T2]
     algorithms: [apt_worth_init]
-  - tasks: [halfcheetah/damping/T1]   # 2.6x the update cost: reward T1 if the cores allow
-    algorithms: [apt_authors_sequential]
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
             halfcheetah/reward/T1]
     algorithms: [apt_authors]     # halfcheetah_slice1's, copied in
