@@ -13,6 +13,7 @@ algorithms:
   apt_random_warmup:
     script: apt
     overrides:
+    - preset=former_default
     - collector.source_frames=0
     - tau.mode=off
     - collector.init_random_frames=2000
@@ -83,6 +84,7 @@ algorithms:
     - loss.advantage=worth
     - collector.behaviour=worth
     - deploy=worth
+    - loss.return_guard=false
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
@@ -100,9 +102,28 @@ algorithms:
     script: apt
     overrides:
     - loss.advantage=worth
+    - loss.return_guard=false
+    - collector.behaviour=target
+    - deploy=target
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
+  apt_worth_init:
+    script: apt
+    overrides:
+    - init_target=guarded
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+  apt_authors_sequential:
+    script: apt
+    overrides:
+    - preset=authors
+    - loss.update_order=sequential
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+    - eval.episodes=5
 name: apt_worth_candidates
 description: APT-RL with beta, behaviour and deployment from what each actor is worth
   (selection seeds 0-4), 15k frames
@@ -145,3 +166,21 @@ grid:
   - halfcheetah/reward/T1
   algorithms:
   - apt_worth_beta
+- tasks:
+  - halfcheetah/damping/T1
+  algorithms:
+  - apt_authors_sequential
+- tasks:
+  - halfcheetah/reward/T1
+  - halfcheetah/damping/T1
+  - halfcheetah/damping/T4
+  - halfcheetah/damping/T2
+  algorithms:
+  - apt_worth_init
+- tasks:
+  - halfcheetah/damping/T1
+  - halfcheetah/damping/T2
+  - halfcheetah/damping/T4
+  - halfcheetah/reward/T1
+  algorithms:
+  - apt_authors
