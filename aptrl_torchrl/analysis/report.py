@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from aptrl_torchrl.analysis.authors_logs import authors_log_section
 from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
 from aptrl_torchrl.analysis.report_figures import (
@@ -416,6 +417,7 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     for task in results.tasks:
         lines += [f"### {task}", "", *task_table(results, task), ""]
     lines += transfer_section(results)
+    lines += authors_log_section(results)
     lines += aggregate_section(results, folder)
     if similarity is not None:
         for family_name, table in similarity.groupby("family"):
