@@ -6,6 +6,7 @@ import json
 import os
 import signal
 from dataclasses import replace
+from importlib import metadata
 from pathlib import Path
 
 import pytest
@@ -69,6 +70,7 @@ def test_a_run_next_to_another_equals_the_run_alone(tmp_path, fast):
     assert [r["frames"] for r in paired.rows] == [0, 100, 200, 250]
     assert paired.rows[0]["eval_return"] == single.rows[0]["eval_return"]
     assert {"env", "update", "eval"} <= set(paired.summary["driver_seconds"])
+    assert paired.summary["versions"]["mujoco"] == metadata.version("mujoco")  # physics
     for folder in (tmp_path / "pair", tmp_path / "pair" / "seed0", tmp_path / "alone"):
         assert (folder / "curves.png").stat().st_size > 1000  # each run's and the seeds' figure
     # The same run up to float rounding (ensembles of other sizes round some ops differently,

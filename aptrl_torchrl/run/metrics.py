@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import math
 from collections.abc import Iterable
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -67,6 +68,21 @@ class LossMeans:
         return out
 
 
+# the packages whose versions change a run's numbers (MuJoCo's physics changes Ant's falls)
+VERSIONED = ("torch", "torchrl", "tensordict", "gymnasium", "mujoco")
+
+
+def package_versions() -> dict[str, str | None]:
+    """The installed versions of `VERSIONED` (None: not installed)."""
+    versions: dict[str, str | None] = {}
+    for name in VERSIONED:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
 def summarize(
     rows: list[dict[str, float]],
     wall: float,
@@ -88,6 +104,7 @@ def summarize(
         "eval_return_end": last["eval_return"],
         "eval_return_best": max(r["eval_return"] for r in rows),
         "wall_time_s": wall,
+        "versions": package_versions(),
     }
     if "target_eval_return" in last:  # APT-RL: the target actor, and what was deployed
         summary["target_eval_return_end"] = last["target_eval_return"]
