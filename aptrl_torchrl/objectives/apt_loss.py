@@ -55,8 +55,19 @@ from torchrl.objectives.sac import compute_rsample_log_prob
 from torchrl.objectives.utils import _vmap_func
 
 from . import functional as F
+from .composition import Draws, SourceUpdate, transfer_terms
 
 BETA_MODES = ("advantage",)
+# `composition.transfer_terms`' loss terms and diagnostics, as the forward returns them
+LOSS_TERMS = ("loss_source_actor", "loss_transfer")
+DIAGNOSTICS = (
+    "beta",
+    "advantage_source",
+    "advantage_target",
+    "q_gap",
+    "log_prob_gap",
+    "cross_entropy",
+)
 SOURCE_CRITICS = ("shared", "own")
 UPDATE_ORDERS = ("parallel", "sequential")
 # `update_order="sequential"`, the authors' code: one optimiser step per stage, each stage's
@@ -102,6 +113,11 @@ class _Draw:
     scale: Tensor
     centre: Tensor
     half_range: Tensor
+
+    def draws(self, source: bool = False) -> Draws:
+        """As `composition.Draws`; a `source`'s with the sources axis (one source) first."""
+        tensors = (self.action, self.log_prob, self.loc, self.scale)
+        return Draws(*(t[None] for t in tensors) if source else tensors)
 
 
 class APTLoss(SACLoss):
@@ -331,42 +347,6 @@ class APTLoss(SACLoss):
         loss = F.twin_critic_loss(pred, target, self.loss_function)
         return loss, (pred.detach() - target).abs().max(0)[0]
 
-    def _advantages(
-        self, tensordict, pi: _Draw, mu: _Draw, q_pi: Tensor, q_mu: Tensor, q_mu_own: Tensor | None
-    ):
-        """(A_S, A_T) per sample; differentiable in phi only with `beta_grad`. `q_mu_own`:
-        the source's own critic at a_mu (the ``"worth"`` form's Q_S)."""
-        if self.transfer.advantage == "worth":
-            scale = 1.0 - float(self.value_estimator.gamma)
-            return F.advantages(
-                "worth", self._alpha, q_pi, pi.log_prob, q_mu_own, mu.log_prob, value_scale=scale
-            )
-        beta_grad = self.transfer.beta_grad
-        if beta_grad:  # own draws, so that the gradient of beta * J2 is unbiased
-            pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
-            with torch.no_grad():
-                mu = self._sample(
-                    self.source_actor_network, self.source_actor_network_params, tensordict
-                )
-            q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mu.action)
-        with torch.set_grad_enabled(beta_grad and torch.is_grad_enabled()):
-            target_q = (None, None)
-            if self.transfer.advantage == "authors":
-                target = self.target_qvalue_network_params
-                target_q = self._actor_side_q(
-                    tensordict, pi.action, mu.action, params=target, differentiate_pi=beta_grad
-                )
-            return F.advantages(
-                self.transfer.advantage,
-                self._alpha,
-                q_pi,
-                pi.log_prob,
-                q_mu,
-                mu.log_prob,
-                *target_q,
-                differentiable=beta_grad,
-            )
-
     def _actor_side_q(
         self,
         tensordict,
@@ -398,13 +378,6 @@ class APTLoss(SACLoss):
         """min Q_S(s, a_mu) of the source's own critic, its weights detached."""
         params = self.source_qvalue_network_params.detach()
         return self._min_q(tensordict, mu.action, params, self._vmap_source_qnetworkN0)
-
-    def _source_actor_loss(self, mu: _Draw, q: Tensor) -> Tensor:
-        """J1(psi) per sample on the target batch (`q`: the critic's Q(s, a_mu), the source's
-        own or the shared one), gated by `source_update_start`."""
-        loss = F.sac_actor_loss(mu.log_prob, q, self._alpha)
-        started = bool(self.num_updates >= self.source_update_start)
-        return loss if started else loss * 0.0
 
     # -- forward --------------------------------------------------------------------------
     def count_update(self) -> None:
@@ -438,11 +411,9 @@ class APTLoss(SACLoss):
                 self.log_alpha, pi.log_prob, self.target_entropy
             ).mean(),
         }
-        q_mu_own = self._own_q_mu(tensordict, mu) if self.own_source_critic else None
-        if self.sync_source:
-            q_source = q_mu_own if self.own_source_critic else q_mu
-            out["loss_source_actor"] = self._source_actor_loss(mu, q_source).mean()
+        q_mu_own = None
         if self.own_source_critic:
+            q_mu_own = self._own_q_mu(tensordict, mu)[None]
             out["loss_source_qvalue"], _ = self._critic_loss(
                 tensordict,
                 self.source_actor_network,
@@ -451,36 +422,52 @@ class APTLoss(SACLoss):
                 self.target_source_qvalue_network_params,
                 self._vmap_source_qnetworkN0,
             )
-        advantage_source, advantage_target = self._advantages(
-            tensordict, pi, mu, q_pi, q_mu, q_mu_own
-        )
-        beta, cross_entropy = F.transfer_term(
+        terms = transfer_terms(
             self.transfer,
-            advantage_source,
-            advantage_target,
-            pi.loc,
-            pi.scale,
-            pi.action,
-            mu.action,
+            SourceUpdate(
+                self.sync_source,
+                self.own_source_critic,
+                bool(self.num_updates >= self.source_update_start),
+            ),
+            self._alpha,
+            pi.draws(),
+            q_pi,
+            mu.draws(source=True),
+            q_mu[None],
+            q_mu_own,
             pi.centre,
             pi.half_range,
-            self.source_rate_gap,
+            value_scale=1.0 - float(self.value_estimator.gamma),
+            source_rate_gap=self.source_rate_gap,
+            redraw=lambda: self._redraw(tensordict),
+            target_values=lambda a_pi, a_mu: self._target_values(tensordict, a_pi, a_mu),
         )
-        out["loss_transfer"] = (beta * cross_entropy).mean()
-        q_gap, log_prob_gap = F.advantage_parts(q_pi, pi.log_prob, q_mu, mu.log_prob)
+        out.update((key, terms[key].mean()) for key in LOSS_TERMS if key in terms)
         if torch.is_grad_enabled() and self.update_order == "parallel":
             self.count_update()
-        out.update(
-            alpha=self._alpha,
-            entropy=-pi.log_prob.detach().mean(),
-            beta=beta.detach().mean(),
-            advantage_source=advantage_source.detach().mean(),
-            advantage_target=advantage_target.detach().mean(),
-            q_gap=q_gap.mean(),
-            log_prob_gap=log_prob_gap.mean(),
-            cross_entropy=cross_entropy.detach().mean(),
-        )
+        out.update(alpha=self._alpha, entropy=-pi.log_prob.detach().mean())
+        out.update((key, terms[key].mean()) for key in DIAGNOSTICS)  # of the one source
         return TensorDict(out, batch_size=[])
+
+    def _redraw(self, tensordict) -> tuple[Draws, Draws, Tensor, Tensor]:
+        """`beta_grad`'s own draws for the advantages: a_pi' (differentiable), a_mu'
+        (detached) and the target critic's Q at both (`composition.Redraw`)."""
+        pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
+        with torch.no_grad():
+            mu = self._sample(
+                self.source_actor_network, self.source_actor_network_params, tensordict
+            )
+        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mu.action)
+        return pi.draws(), mu.draws(source=True), q_pi, q_mu[None]
+
+    def _target_values(self, tensordict, a_pi: Tensor, a_mu: Tensor) -> tuple[Tensor, Tensor]:
+        """The target critic's min Q at a_pi and at the one source's a_mu [1, ...]
+        (`composition.TargetValues`, the ``"authors"`` advantage)."""
+        target = self.target_qvalue_network_params
+        q_pi, q_mu = self._actor_side_q(
+            tensordict, a_pi, a_mu[0], params=target, differentiate_pi=self.transfer.beta_grad
+        )
+        return q_pi, q_mu[None]
 
 
 def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> None:

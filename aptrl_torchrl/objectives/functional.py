@@ -201,9 +201,8 @@ def binary_cross_entropy_j2(action_pi: Tensor, action_mu: Tensor) -> Tensor:
     -[t log sigmoid(x) + (1 - t) log(1 - sigmoid(x))] to them regardless (current torch's
     `BCELoss` refuses such targets; the logits form is the same formula, and its clamp of the
     logs at -100 only acts for |a| > 100)."""
-    return F.binary_cross_entropy_with_logits(action_pi, action_mu.detach(), reduction="none").mean(
-        -1
-    )
+    action_pi, action_mu = torch.broadcast_tensors(action_pi, action_mu.detach())  # sources
+    return F.binary_cross_entropy_with_logits(action_pi, action_mu, reduction="none").mean(-1)
 
 
 @dataclass(frozen=True)

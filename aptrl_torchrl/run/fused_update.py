@@ -39,7 +39,8 @@ from torchrl.objectives import SACLoss
 from torchrl.objectives.value import TD0Estimator
 
 from ..objectives import functional as F
-from ..objectives.apt_loss import APTLoss, stage_keys, update_stages
+from ..objectives.apt_loss import DIAGNOSTICS, LOSS_TERMS, APTLoss, stage_keys, update_stages
+from ..objectives.composition import Draws, SourceUpdate, transfer_terms
 
 
 def _linear_leaves(params: TensorDictBase, single: bool) -> list[tuple[Tensor, Tensor]]:
@@ -53,6 +54,14 @@ def _linear_leaves(params: TensorDictBase, single: bool) -> list[tuple[Tensor, T
     if single:
         weights, biases = [w[None] for w in weights], [b[None] for b in biases]
     return list(zip(weights, biases, strict=True))
+
+
+def _split_draws(sample: Sequence[Tensor], k: int) -> tuple[Draws, Draws]:
+    """The 2K-member draws (action, log_prob, loc, scale) as the K target actors' and the K
+    sources' (with a sources axis of one)."""
+    pi = Draws(*(t[:k] for t in sample))
+    mu = Draws(*(t[k:][None] for t in sample))
+    return pi, mu
 
 
 class EnsembleMLP(nn.Module):
@@ -420,87 +429,54 @@ class FusedUpdate(nn.Module):
         return q.view(k, m, n).transpose(0, 1)
 
     def _transfer(self, batch, alpha, q, sample, draw) -> dict[str, Tensor]:
-        """APT-RL's terms: beta * J2 (eq. `eq:update`), J1(psi), the source's own critic and
-        the diagnostics, in `APTLoss`'s order of random draws."""
+        """APT-RL's terms [K] (`composition.transfer_terms`, as `APTLoss`), the source's own
+        critic loss first, in `APTLoss`'s order of random draws."""
         k, obs = self.k, batch["observation"]
-        actions, log_probs, locs, scales = sample
+        actions, _, locs, scales = sample
         out = {}
-        q_source = q[1]  # the critic J1(psi) uses: the source's own, or the shared one
+        q_mu_own = None  # the source's own critic at a_mu, with a sources axis of one
         if self.own_source_critic:
             out["loss_source_qvalue"] = self._critic_loss(
                 batch, alpha, self.source, self.source_critic, self.target_source_critic, draw()
             )
-            q_source = self._actor_side_q(obs, actions[k:], self.source_critic)[0]
-        if self.sync_source:
-            loss = F.sac_actor_loss(log_probs[k:], q_source, alpha).mean(-1)
-            started = self.num_updates >= self.source_update_start
-            out["loss_source_actor"] = loss if started else loss * 0.0
+            q_mu_own = self._actor_side_q(obs, actions[k:], self.source_critic)[0][None]
 
-        options = self.transfer
-        adv_actions, adv_log_probs, adv_q = actions, log_probs, q
-        if options.beta_grad:  # the advantages' own draws (pi's differentiable, mu's detached)
+        def redraw() -> tuple[Draws, Draws, Tensor, Tensor]:
+            """The advantages' own draws: pi's differentiable, mu's detached."""
             adv_locs = torch.cat([locs[:k], locs[k:].detach()])
             adv_scales = torch.cat([scales[:k], scales[k:].detach()])
             adv_actions, adv_log_probs = F.tanh_normal_rsample(
                 adv_locs, adv_scales, torch.cat([draw(), draw()]), self.centre, self.half_range
             )
             adv_q = self._actor_side_q(obs, adv_actions, self.critic)
-        if options.advantage == "worth":  # each actor under its own critic
-            advantage_source, advantage_target = F.advantages(
-                "worth",
-                alpha,
-                q[0],
-                log_probs[:k],
-                q_source,
-                log_probs[k:],
-                value_scale=1.0 - self.gamma,
-            )
-        else:
-            advantage_source, advantage_target = self._advantages(
-                options, obs, alpha, adv_actions, adv_log_probs, adv_q
-            )
-        beta, cross_entropy = F.transfer_term(
-            options,
-            advantage_source,
-            advantage_target,
-            locs[:k],
-            scales[:k],
-            actions[:k],
-            actions[k:],
+            adv = (adv_actions, adv_log_probs, adv_locs, adv_scales)
+            return *_split_draws(adv, k), adv_q[0], adv_q[1][None]
+
+        def target_values(a_pi: Tensor, a_mu: Tensor) -> tuple[Tensor, Tensor]:
+            target_q = self._actor_side_q(obs, torch.cat([a_pi, a_mu[0]]), self.target_critic)
+            return target_q[0], target_q[1][None]
+
+        started = self.num_updates >= self.source_update_start
+        pi, mu = _split_draws(sample, k)
+        terms = transfer_terms(
+            self.transfer,
+            SourceUpdate(self.sync_source, self.own_source_critic, started),
+            alpha,
+            pi,
+            q[0],
+            mu,
+            q[1][None],
+            q_mu_own,
             self.centre,
             self.half_range,
-            self.source_rate_gap,
+            value_scale=1.0 - self.gamma,
+            source_rate_gap=self.source_rate_gap,
+            redraw=redraw,
+            target_values=target_values,
         )
-        q_gap, log_prob_gap = F.advantage_parts(q[0], log_probs[:k], q[1], log_probs[k:])
-        out.update(
-            loss_transfer=(beta * cross_entropy).mean(-1),
-            beta=beta.detach().mean(-1),
-            advantage_source=advantage_source.detach().mean(-1),
-            advantage_target=advantage_target.detach().mean(-1),
-            q_gap=q_gap.mean(-1),
-            log_prob_gap=log_prob_gap.mean(-1),
-            cross_entropy=cross_entropy.detach().mean(-1),
-        )
+        out.update((key, terms[key].mean(-1)) for key in LOSS_TERMS if key in terms)
+        out.update((key, terms[key].mean(-1)[0]) for key in DIAGNOSTICS)  # of the one source
         return out
-
-    def _advantages(self, options, obs, alpha, actions, log_probs, q) -> tuple[Tensor, Tensor]:
-        """(A_S, A_T) [K, B] of the ``"soft"``, ``"q"`` and ``"authors"`` forms on the 2K
-        actors' draws, differentiable in phi only with `beta_grad`."""
-        k = self.k
-        with torch.set_grad_enabled(options.beta_grad and torch.is_grad_enabled()):
-            target_q = (None, None)
-            if options.advantage == "authors":
-                target_q = self._actor_side_q(obs, actions, self.target_critic).unbind(0)
-            return F.advantages(
-                options.advantage,
-                alpha,
-                q[0],
-                log_probs[:k],
-                q[1],
-                log_probs[k:],
-                *target_q,
-                differentiable=options.beta_grad,
-            )
 
     def _keep_grads_of(self, stage: Sequence[str]) -> None:
         """Drop the gradients of every parameter that `stage`'s terms do not train."""
