@@ -20,6 +20,7 @@ from test_scripts import ROOT, TINY, read_metrics, run_script
 
 from aptrl_torchrl import load_source, make_env
 from aptrl_torchrl.run import Driver, Run, build_sac_loss, make_updater, resume
+from aptrl_torchrl.run.liveness import run_status
 from aptrl_torchrl.run.run import strict_json
 
 
@@ -221,6 +222,9 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
     process.kill()  # SIGKILL: no handler, no final write
     process.communicate(timeout=60)
     assert len(metrics_rows(killed / "seed1")) < 6  # it really stopped early (6 rows at the end)
+    killed_summary = summary_of(killed / "seed1")
+    assert killed_summary["status"] == "running"  # what it wrote last ...
+    assert run_status(killed_summary) == "dead"  # ... and what its marker tells
     done = subprocess.run(
         [*script[:2], f"resume={killed}"], cwd=ROOT, capture_output=True, text=True, timeout=300
     )

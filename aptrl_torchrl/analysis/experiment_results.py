@@ -13,6 +13,7 @@ import pandas as pd
 import yaml
 
 from aptrl_torchrl.analysis.measures import Curve, area_under_curve
+from aptrl_torchrl.run.liveness import run_status
 
 
 @dataclass
@@ -55,7 +56,7 @@ class ExperimentResults:
                     "final": float(curve.returns[-1]),
                     "auc": area_under_curve(curve),
                     "wall_time_s": summary.get("wall_time_s"),
-                    "status": summary.get("status", "completed"),
+                    "status": run_status(summary),  # "dead": killed while running
                     "config_task": config_task or task,
                 }
             )

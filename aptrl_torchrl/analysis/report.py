@@ -288,6 +288,17 @@ def run_section(results: ExperimentResults, folder: Path) -> list[str]:
             if (t, a) not in done
         ]
         lines += ["", "Not run yet: " + (", ".join(missing) if missing else "nothing") + "."]
+    unfinished = results.runs[results.runs.status != "completed"]
+    if not unfinished.empty:
+        lines += [
+            "",
+            "Not completed (their rows so far are included): "
+            + ", ".join(
+                f"{r.task} {r.algorithm} seed {r.seed} ({r.status})"
+                for r in unfinished.itertuples()
+            )
+            + ".",
+        ]
     return [*lines, ""]
 
 

@@ -33,6 +33,7 @@ from ..models import actor_network_widths
 from ..tasks import make_env
 from .episodes import EpisodeLedger
 from .evaluation import Evaluator, on_device
+from .liveness import running_marker
 from .metrics import LossMeans, MetricsTable, summarize
 from .resume import env_state, set_env_state, truncate_table
 from .settings import RunSettings
@@ -259,6 +260,7 @@ class Run:
                 if key != "frames":
                     self.logger.log_scalar(f"eval/{key}", value, step=row["frames"])
         self.save_checkpoint(row)
+        self.start()  # the heartbeat
         return row
 
     @property
@@ -302,10 +304,11 @@ class Run:
         tmp.replace(path)
 
     def start(self) -> None:
-        """Mark the run as running in `summary.json`."""
+        """Mark the run as running in `summary.json`, with its process, host and a heartbeat
+        (`liveness.running_marker`; refreshed at every evaluation)."""
         s = self.settings
         self.write_summary(
-            {"algorithm": self.algorithm, "task": s.task, "seed": s.seed, "status": "running"}
+            {"algorithm": self.algorithm, "task": s.task, "seed": s.seed, **running_marker()}
         )
 
     def finish(
