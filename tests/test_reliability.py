@@ -225,6 +225,10 @@ def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
     killed_summary = summary_of(killed / "seed1")
     assert killed_summary["status"] == "running"  # what it wrote last ...
     assert run_status(killed_summary) == "dead"  # ... and what its marker tells
+    refused = subprocess.run(  # a resumed run continues as launched: other settings refused
+        [*script[:2], f"resume={killed}", "optim.lr=0.5"], cwd=ROOT, capture_output=True, text=True
+    )
+    assert refused.returncode != 0 and "optim.lr=0.5 differs from the saved" in refused.stderr
     done = subprocess.run(
         [*script[:2], f"resume={killed}"], cwd=ROOT, capture_output=True, text=True, timeout=300
     )

@@ -12,7 +12,8 @@ device: cpu             # cpu | cuda | auto (cuda when available): networks, los
 threads: 1              # torch intra-op threads
 progress_bar: true        # tqdm bar over frames
 resume: null            # a run folder: continue its runs exactly (its resume.pt and config);
-                        # collector.total_frames= may raise the budget
+                        # collector.total_frames= may raise the budget, any
+                        # other override than progress_bar= is refused
 log_interval: 1000      # frames between loss logs
 
 model:
