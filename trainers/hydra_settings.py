@@ -35,6 +35,7 @@ from aptrl_torchrl.run import (
 from aptrl_torchrl.run.driver import NonFiniteLossError
 from aptrl_torchrl.run.loggers import BACKENDS, make_logger
 from aptrl_torchrl.run.metrics import format_summary
+from aptrl_torchrl.run.streams import stream_seed
 from aptrl_torchrl.run.updaters import Updater
 from aptrl_torchrl.tasks import get_task, list_tasks, make_env, register_tasks
 
@@ -420,8 +421,8 @@ def build_runs(
         name = f"{algorithm}-{cfg.task}-s{seed}"
         group = f"{algorithm}-{cfg.task}-{output_folder().name}" if len(seeds) > 1 else None
         logger = make_logger(folder, name, config, mode, cfg.wandb.project, group, cfg.logger)
-        env = make_env(cfg.task, seed=seed)
-        torch.manual_seed(seed)
+        env = make_env(cfg.task, seed=stream_seed(seed, "env"))
+        torch.manual_seed(stream_seed(seed, "init"))
         loss, actor = build_loss(env)
         source = loss.source_actor_network if source_eval else None
         runs.append(

@@ -19,6 +19,7 @@ from aptrl_torchrl.objectives import REPAINTLoss
 from aptrl_torchrl.run import CollectSettings, LogSettings, OptimSettings, Run, RunSettings
 from aptrl_torchrl.run.loggers import make_logger
 from aptrl_torchrl.run.repaint_updater import PPOSettings, REPAINTUpdater, minibatch_buffer
+from aptrl_torchrl.run.streams import stream_seed
 from aptrl_torchrl.tasks import make_env
 
 
@@ -43,9 +44,9 @@ def main(cfg: DictConfig) -> None:
         eval=eval_settings(cfg),
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
     )
-    env = make_env(cfg.task, seed=cfg.seed)
+    env = make_env(cfg.task, seed=stream_seed(cfg.seed, "env"))
     source, _ = load_source(source_path(cfg), env)
-    torch.manual_seed(cfg.seed)
+    torch.manual_seed(stream_seed(cfg.seed, "init"))
     obs_size = env.observation_spec["observation"].shape[-1]
     actor = make_actor(obs_size, env.action_spec, cfg.model.hidden, return_log_prob=True)
     loss = REPAINTLoss(

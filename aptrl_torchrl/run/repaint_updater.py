@@ -30,6 +30,7 @@ from ..device import resolve_device
 from ..tasks import make_env
 from .resume import env_state, set_env_state
 from .run import Run
+from .streams import stream_seed
 
 
 @dataclass(frozen=True)
@@ -104,7 +105,11 @@ class REPAINTUpdater:
             for run in self.runs
         ]
         self.source_batches = [
-            SourceCollector(make_env(run.settings.task, seed=run.seed + 1), source, run.device)
+            SourceCollector(
+                make_env(run.settings.task, seed=stream_seed(run.seed, "source_env")),
+                source,
+                run.device,
+            )
             for run, source in zip(self.runs, sources, strict=True)
         ]
         self.instances = [minibatch_buffer(frames, minibatch, run.device) for run in self.runs]

@@ -37,6 +37,7 @@ from .liveness import running_marker
 from .metrics import LossMeans, MetricsTable, summarize
 from .resume import env_state, set_env_state, truncate_table
 from .settings import RunSettings
+from .streams import stream_seed
 
 
 class RunRNG:
@@ -96,7 +97,8 @@ class Run:
             folder that already holds a run is refused.
 
     The training seed seeds the env, the replay buffer's sampling, the warm-up actions and the
-    exploration noise (`generator`, `rng`); the eval env uses `settings.eval.seed`.
+    exploration noise (`generator`, `rng`), each through its own stream (`streams.stream_seed`);
+    the eval env uses `settings.eval.seed`.
     """
 
     def __init__(
@@ -123,8 +125,10 @@ class Run:
         self.folder.mkdir(parents=True, exist_ok=True)
         self.device = resolve_device(settings.device)
         self.algorithm = settings.algorithm
-        self.seed = settings.seed
-        self.env = env if env is not None else make_env(settings.task, seed=settings.seed)
+        self.seed = seed = settings.seed
+        if env is None:
+            env = make_env(settings.task, seed=stream_seed(seed, "env"))
+        self.env = env
         self.eval_env = make_env(settings.task, seed=settings.eval.seed)  # the Evaluator's own
         self.loss = loss.to(self.device)
         self.actor = actor.to(self.device)
@@ -156,11 +160,11 @@ class Run:
             else TensorDictReplayBuffer(
                 storage=LazyTensorStorage(settings.optim.buffer_size, device=self.device),
                 batch_size=settings.optim.batch_size,
-                generator=torch.Generator().manual_seed(settings.seed),
+                generator=torch.Generator().manual_seed(stream_seed(seed, "buffer")),
             )
         )
-        self.generator = torch.Generator().manual_seed(settings.seed)
-        self.rng = RunRNG(settings.seed)
+        self.generator = torch.Generator().manual_seed(stream_seed(seed, "acting"))
+        self.rng = RunRNG(stream_seed(seed, "torch"))
         self.frames = 0
         self.updates = 0
         self.losses = LossMeans()  # between two evaluations: the tracked scalars

@@ -28,6 +28,7 @@ from ..objectives.apt_loss import stage_keys, update_stages
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
 from .run import Run
+from .streams import stream_seed
 
 BATCH_KEYS = (
     "observation",
@@ -263,7 +264,7 @@ class MinibatchSampler:
 
     def __init__(self, run: Run) -> None:
         self.buffer, self.batch_size = run.buffer, run.settings.optim.batch_size
-        self.generator = torch.Generator().manual_seed(run.seed)
+        self.generator = torch.Generator().manual_seed(stream_seed(run.seed, "minibatch"))
         self._leaves: list[Tensor] | None = None
 
     def sample(self) -> list[Tensor]:
@@ -299,7 +300,7 @@ class FusedUpdater(_OffPolicy):
             alpha_lr=optim.alpha_lr,
             source_lr=optim.source_lr,
             target_update_rate=optim.target_update_rate,
-            seeds=[run.seed for run in self.runs],
+            seeds=[stream_seed(run.seed, "noise") for run in self.runs],
             grad_clip=optim.grad_clip,
         ).to(runs[0].device)
         self.samplers = [MinibatchSampler(run) for run in self.runs]
