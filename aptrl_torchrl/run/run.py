@@ -351,9 +351,8 @@ class Run:
             },
             "loss": self.loss.state_dict(),
             "buffer": self.buffer.state_dict(),
-            "generators": {
+            "generators": {  # the buffer's own is in its state_dict
                 "acting": self.generator.get_state(),
-                "buffer": None if self.buffer._rng is None else self.buffer._rng.get_state(),
                 "torch": self.rng.state,
             },
             "env": env_state(self.env),
@@ -382,8 +381,6 @@ class Run:
         self.buffer.load_state_dict(state["buffer"])
         generators = state["generators"]
         self.generator.set_state(generators["acting"])
-        if generators["buffer"] is not None:
-            self.buffer._rng.set_state(generators["buffer"])
         self.rng.state = generators["torch"]
         set_env_state(self.env, state["env"])
         evaluation, evaluator = state["evaluation"], self.evaluator
