@@ -141,7 +141,7 @@ def test_apt_refuses_a_source_of_another_robot(sac_runs, tmp_path):
 @pytest.mark.parametrize("task", list_tasks())
 def test_both_configs_accept_every_task(sac_runs, task):
     """Every task name goes through the configs into the typed settings and an APT-RL loss."""
-    import hydra_settings
+    from script_support import typed_settings
 
     robot = task.split("/")[0]
     source = f"{sac_runs[robot][0]}/checkpoint.pt"
@@ -149,10 +149,10 @@ def test_both_configs_accept_every_task(sac_runs, task):
         sac_cfg = compose("sac", [f"task={task}", *TINY])
         apt_cfg = compose("apt", [f"task={task}", f"source={source}", *TINY])
     assert sac_cfg.task == apt_cfg.task == task
-    assert hydra_settings.run_settings(apt_cfg, 0, "apt").task == task
+    assert typed_settings.run_settings(apt_cfg, 0, "apt").task == task
     env = make_env(apt_cfg.task)
-    options = hydra_settings.apt_options(apt_cfg)
-    loss, actor = build_apt_loss(env, source, hydra_settings.sac_settings(apt_cfg), **options)
+    options = typed_settings.apt_options(apt_cfg)
+    loss, actor = build_apt_loss(env, source, typed_settings.sac_settings(apt_cfg), **options)
     assert loss.source_actor_network is not None and actor is not None
 
 
@@ -211,13 +211,13 @@ def test_help_explains_every_option_and_lists_the_tasks(name):
         assert "episodes = 10    # deterministic episodes" in done.stdout
 
 
-SCRIPTS = sorted(p for p in (ROOT / "trainers").glob("*.py") if p.name != "hydra_settings.py")
+SCRIPTS = sorted(p for p in (ROOT / "trainers").glob("*.py") if p.name != "typed_settings.py")
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.stem)
 def test_every_script_is_a_hydra_app_whose_options_all_have_a_help_line(script):
     sys.path.insert(0, str(ROOT / "trainers"))
-    from hydra_settings import CONFIG_DIR, _documented_keys
+    from script_support.cli import CONFIG_DIR, _documented_keys
 
     text = script.read_text()
     assert "argparse" not in text and "@hydra.main" in text and "exit_on_help(" in text
@@ -250,21 +250,21 @@ def test_a_results_folder_can_be_given_as_the_first_argument(tmp_path):
     ],
 )
 def test_warm_up_frames_acting_with_the_source(config, overrides, frames):
-    import hydra_settings
+    from script_support import typed_settings
 
     with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
         cfg = compose(config, overrides)
-    assert hydra_settings.run_settings(cfg, 0, config).collect.source_frames == frames
+    assert typed_settings.run_settings(cfg, 0, config).collect.source_frames == frames
 
 
 def test_a_run_that_can_make_no_update_is_refused_up_front():
     """`sac.py collector.total_frames=1500` (warm-up 5000) is refused before any env is built,
     naming the keys; a zero-shot run (utd 0) makes no update by design and is accepted."""
-    import hydra_settings
+    from script_support import typed_settings
 
     with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
         short = compose("sac", ["task=halfcheetah/damping/T1", "collector.total_frames=1500"])
         zero_shot = compose("zeroshot", ["task=halfcheetah/damping/T1"])
     with pytest.raises(ValueError, match=r"total_frames \(1500\) is at or below .* 5000 frames"):
-        hydra_settings.run_settings(short, 0, "sac")
-    assert hydra_settings.run_settings(zero_shot, 0, "zero_shot").updates_per_batch == 0
+        typed_settings.run_settings(short, 0, "sac")
+    assert typed_settings.run_settings(zero_shot, 0, "zero_shot").updates_per_batch == 0

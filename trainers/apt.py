@@ -16,19 +16,17 @@ from pathlib import Path
 
 import hydra
 import torch
-from hydra_settings import (
-    Launch,
+from omegaconf import DictConfig
+from script_support.cli import exit_on_help, script
+from script_support.launch import Launch
+from script_support.training import build_runs, train
+from script_support.typed_settings import (
     apt_options,
-    build_runs,
-    exit_on_help,
     sac_settings,
-    script,
     source_path,
     tau_options,
-    train,
     validate,
 )
-from omegaconf import DictConfig
 
 from aptrl_torchrl.run import RelativeTransferHook, build_apt_loss, build_sac_loss, make_updater
 

@@ -14,8 +14,9 @@ from pathlib import Path
 
 import hydra
 import torch
-from hydra_settings import exit_on_help, register_config_tasks, script
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, script
+from script_support.typed_settings import register_config_tasks
 
 from aptrl_torchrl import load_source, make_env
 from aptrl_torchrl.device import resolve_device

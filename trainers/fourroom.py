@@ -11,8 +11,8 @@ from pathlib import Path
 
 import hydra
 import matplotlib
-from hydra_settings import exit_on_help, script
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, script
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import hydra
 import matplotlib
-from hydra_settings import exit_on_help, input_folder, positional_argument, script
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, input_folder, positional_argument, script
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

@@ -10,8 +10,11 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import Launch, eval_settings, exit_on_help, script, source_path, train, validate
 from omegaconf import DictConfig, OmegaConf
+from script_support.cli import exit_on_help, script
+from script_support.launch import Launch
+from script_support.training import train
+from script_support.typed_settings import eval_settings, source_path, validate
 
 from aptrl_torchrl.checkpoint import load_source
 from aptrl_torchrl.models import make_actor, make_value

@@ -9,8 +9,8 @@ verdict on each of the paper's claims.
 from __future__ import annotations
 
 import hydra
-from hydra_settings import exit_on_help, input_folder, positional_argument, script
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, input_folder, positional_argument, script
 
 from aptrl_torchrl.analysis.report import write_report
 

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import Launch, build_runs, exit_on_help, sac_settings, script, train, validate
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, script
+from script_support.launch import Launch
+from script_support.training import build_runs, train
+from script_support.typed_settings import sac_settings, validate
 
 from aptrl_torchrl.run import build_sac_loss, make_updater
 

@@ -11,8 +11,8 @@ from pathlib import Path
 import hydra
 import matplotlib
 import torch
-from hydra_settings import exit_on_help
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help
 from tqdm import tqdm
 
 from aptrl_torchrl.analysis.similarity import VARIANTS, TaskModels, TrainConfig, similarity

@@ -17,8 +17,9 @@ import time
 from pathlib import Path
 
 import hydra
-from hydra_settings import ConfigError, exit_on_help, script
 from omegaconf import DictConfig, OmegaConf
+from script_support.cli import exit_on_help, script
+from script_support.typed_settings import ConfigError
 from tqdm import tqdm
 
 from aptrl_torchrl.experiments import (

@@ -15,8 +15,8 @@ from typing import Any
 import hydra
 import numpy as np
 import torch
-from hydra_settings import exit_on_help, script
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, script
 
 from aptrl_torchrl.tasks import LEVELS, make_env
 

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import hydra
 import matplotlib
-from hydra_settings import exit_on_help, positional_argument, script
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, positional_argument, script
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import hydra
 from finetune import train_from_source
-from hydra_settings import exit_on_help, script
 from omegaconf import DictConfig
+from script_support.cli import exit_on_help, script
 
 
 @hydra.main(config_path="config", config_name="zeroshot", version_base=None)
