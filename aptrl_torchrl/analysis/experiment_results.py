@@ -13,6 +13,7 @@ import pandas as pd
 import yaml
 
 from aptrl_torchrl.analysis.measures import Curve, area_under_curve
+from aptrl_torchrl.run.layout import seed_of_folder
 from aptrl_torchrl.run.liveness import run_status
 
 
@@ -31,7 +32,9 @@ class ExperimentResults:
         for metrics in sorted(root.rglob("seed*/metrics.csv")):
             run = metrics.parent
             algorithm, task = run.parent.name, run.parent.parent.relative_to(root).as_posix()
-            seed = int(run.name.removeprefix("seed"))
+            seed = seed_of_folder(run.name)
+            if seed is None:  # e.g. a sweep's `seeds<a>_<b>` job folder
+                continue
             table = pd.read_csv(metrics)
             if table.empty:
                 continue

@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from aptrl_torchrl.run.layout import job_folder, seed_folder
+
 SCRIPTS = ("sac", "apt", "finetune", "zeroshot", "repaint")
 
 
@@ -75,18 +77,15 @@ class Job:
     @property
     def folder(self) -> Path:
         """The job's run folder, relative to the sweep's runs root."""
-        cell = Path(self.experiment, self.task, self.algorithm.name)
-        if len(self.seeds) == 1:
-            return cell / f"seed{self.seeds[0]}"
-        return cell / ("seeds" + "_".join(map(str, self.seeds)))
+        return job_folder(Path(self.experiment, self.task, self.algorithm.name), self.seeds)
 
     def run_folder(self, seed: int) -> Path:
         """Where the run of `seed` lives (the scripts' layout: `seed<k>/` below a fused job)."""
-        return self.folder if len(self.seeds) == 1 else self.folder / f"seed{seed}"
+        return self.folder if len(self.seeds) == 1 else self.folder / seed_folder(seed)
 
     def result_folder(self, seed: int) -> Path:
         """Where the run's small files go, relative to the results root."""
-        return Path(self.experiment, self.task, self.algorithm.name, f"seed{seed}")
+        return Path(self.experiment, self.task, self.algorithm.name, seed_folder(seed))
 
     @property
     def cell(self) -> str:

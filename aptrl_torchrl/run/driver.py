@@ -38,6 +38,7 @@ from ..analysis.curves import plot_run, plot_seeds
 from ..tasks import make_env, vectorize
 from . import resume
 from .evaluation import BatchedActions, evaluate_policies
+from .layout import seed_folder
 from .run import Run, RunResult
 from .updaters import Updater
 
@@ -366,7 +367,7 @@ class Driver:
                 baseline = baselines.get(id(run))
                 title = f"{run.algorithm} on {run.settings.task}, seed {run.seed}"
                 plot_run(rows, run.folder / "curves.png", title, baseline and baseline())
-                if run.folder.name == f"seed{run.seed}":
+                if run.folder.name == seed_folder(run.seed):
                     seeds[run.folder.parent].append((run.seed, rows))
             for parent, runs in seeds.items():
                 if len(runs) > 1:

@@ -11,6 +11,8 @@ from pathlib import Path
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
+from aptrl_torchrl.run import layout
+
 from .typed_settings import seeds_of
 
 # `${run_id:}` in the run folders' names: unique per launch (several in one second included)
@@ -48,9 +50,8 @@ def output_folder() -> Path:
 
 
 def run_folders(cfg: DictConfig, base: Path) -> list[Path]:
-    """One folder per seed: `base` itself for one run, `base/seed<k>` for several."""
-    seeds = seeds_of(cfg)
-    return [base] if len(seeds) == 1 else [base / f"seed{seed}" for seed in seeds]
+    """One folder per seed of `cfg` below `base` (`layout.run_folders`)."""
+    return layout.run_folders(base, seeds_of(cfg))
 
 
 def scratch_seeds(cfg: DictConfig, seeds: Sequence[int]) -> list[int]:
