@@ -13,8 +13,8 @@ import pandas as pd
 import yaml
 
 from aptrl_torchrl.analysis.measures import Curve, area_under_curve
-from aptrl_torchrl.run.layout import seed_of_folder
 from aptrl_torchrl.run.liveness import run_status
+from aptrl_torchrl.run_layout import seed_of_folder
 
 
 @dataclass

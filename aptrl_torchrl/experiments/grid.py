@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from aptrl_torchrl.run.layout import job_folder, seed_folder
+from aptrl_torchrl.run_layout import job_folder, seed_folder
 
 SCRIPTS = ("sac", "apt", "finetune", "zeroshot", "repaint")
 

@@ -35,10 +35,10 @@ from torchrl.envs import EnvBase, SerialEnv
 from tqdm import tqdm
 
 from ..analysis.curves import plot_run, plot_seeds
+from ..run_layout import seed_folder
 from ..tasks import make_env, vectorize
 from . import resume
 from .evaluation import BatchedActions, evaluate_policies
-from .layout import seed_folder
 from .run import Run, RunResult
 from .updaters import Updater
 

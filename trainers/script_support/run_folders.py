@@ -11,7 +11,7 @@ from pathlib import Path
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from aptrl_torchrl.run import layout
+from aptrl_torchrl import run_layout as layout
 
 from .typed_settings import seeds_of
 
