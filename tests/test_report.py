@@ -235,3 +235,21 @@ def test_every_algorithm_of_a_large_report_gets_its_own_line():
     names = [*COLORS, *(f"apt_variant{i}" for i in range(12))]
     looks = {(color(name, i), line_style(name)) for i, name in enumerate(names)}
     assert len(looks) == len(names)
+
+
+def test_the_report_says_how_the_apt_cells_ran(tmp_path):
+    """`describe_apt` reads one `apt` run's config: the scripts' null source frames are half
+    of the warm-up, and a target actor started from the source is named."""
+    from aptrl_torchrl.analysis.report import describe_apt
+
+    run = tmp_path / "halfcheetah" / "damping" / "T1" / "apt" / "seed0"
+    run.mkdir(parents=True)
+    (run / "config.yaml").write_text(
+        "loss: {advantage: worth, return_guard: true}\n"
+        "collector: {source_frames: null, init_random_frames: 2000, behaviour: worth}\n"
+        "deploy: returns\ninit_target: guarded\n"
+    )
+    text = describe_apt(tmp_path)
+    assert "advantage `worth`, return guard" in text
+    assert "1000 source-acted warm-up frames" in text
+    assert text.endswith("target actor from the source (`guarded`)")

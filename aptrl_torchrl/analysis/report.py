@@ -213,11 +213,16 @@ def describe_apt(folder: Path) -> str:
     cfg = yaml.safe_load(configs[0].read_text())
     loss, collector = cfg.get("loss", {}), cfg.get("collector", {})
     guard = ", return guard" if loss.get("return_guard") else ""
+    frames = collector.get("source_frames", 0)
+    if frames is None:  # the scripts' null: half of the warm-up
+        frames = collector.get("init_random_frames", 0) // 2
+    init = cfg.get("init_target", "scratch")
     return (
         f"advantage `{loss.get('advantage', 'soft')}`{guard}, source critic "
-        f"`{loss.get('source_critic', 'own')}`, {collector.get('source_frames', 0)} source "
-        f"warm-up frames, behaviour `{collector.get('behaviour', 'target')}`, deployed "
+        f"`{loss.get('source_critic', 'own')}`, {frames} source-acted warm-up frames, "
+        f"behaviour `{collector.get('behaviour', 'target')}`, deployed "
         f"`{cfg.get('deploy', 'target')}`"
+        + ("" if init == "scratch" else f", target actor from the source (`{init}`)")
     )
 
 
