@@ -10,8 +10,11 @@ from __future__ import annotations
 
 import hydra
 import torch
-from hydra_settings import Launch, eval_settings, exit_on_help, script, source_path, train, validate
 from omegaconf import DictConfig, OmegaConf
+from script_support.cli import exit_on_help, script
+from script_support.launch import Launch
+from script_support.training import train
+from script_support.typed_settings import eval_settings, source_path, validate
 
 from aptrl_torchrl.checkpoint import load_source
 from aptrl_torchrl.models import make_actor, make_value
@@ -19,6 +22,7 @@ from aptrl_torchrl.objectives import REPAINTLoss
 from aptrl_torchrl.run import CollectSettings, LogSettings, OptimSettings, Run, RunSettings
 from aptrl_torchrl.run.loggers import make_logger
 from aptrl_torchrl.run.repaint_updater import PPOSettings, REPAINTUpdater, minibatch_buffer
+from aptrl_torchrl.run.streams import stream_seed
 from aptrl_torchrl.tasks import make_env
 
 
@@ -43,9 +47,9 @@ def main(cfg: DictConfig) -> None:
         eval=eval_settings(cfg),
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
     )
-    env = make_env(cfg.task, seed=cfg.seed)
+    env = make_env(cfg.task, seed=stream_seed(cfg.seed, "env"))
     source, _ = load_source(source_path(cfg), env)
-    torch.manual_seed(cfg.seed)
+    torch.manual_seed(stream_seed(cfg.seed, "init"))
     obs_size = env.observation_spec["observation"].shape[-1]
     actor = make_actor(obs_size, env.action_spec, cfg.model.hidden, return_log_prob=True)
     loss = REPAINTLoss(

@@ -13,6 +13,8 @@ import pandas as pd
 import yaml
 
 from aptrl_torchrl.analysis.measures import Curve, area_under_curve
+from aptrl_torchrl.run.liveness import run_status
+from aptrl_torchrl.run_layout import seed_of_folder
 
 
 @dataclass
@@ -30,7 +32,9 @@ class ExperimentResults:
         for metrics in sorted(root.rglob("seed*/metrics.csv")):
             run = metrics.parent
             algorithm, task = run.parent.name, run.parent.parent.relative_to(root).as_posix()
-            seed = int(run.name.removeprefix("seed"))
+            seed = seed_of_folder(run.name)
+            if seed is None:  # e.g. a sweep's `seeds<a>_<b>` job folder
+                continue
             table = pd.read_csv(metrics)
             if table.empty:
                 continue
@@ -55,7 +59,7 @@ class ExperimentResults:
                     "final": float(curve.returns[-1]),
                     "auc": area_under_curve(curve),
                     "wall_time_s": summary.get("wall_time_s"),
-                    "status": summary.get("status", "completed"),
+                    "status": run_status(summary),  # "dead": killed while running
                     "config_task": config_task or task,
                 }
             )

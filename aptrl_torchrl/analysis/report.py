@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from aptrl_torchrl.analysis.authors_logs import authors_log_section
 from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
 from aptrl_torchrl.analysis.report_figures import (
@@ -212,11 +213,16 @@ def describe_apt(folder: Path) -> str:
     cfg = yaml.safe_load(configs[0].read_text())
     loss, collector = cfg.get("loss", {}), cfg.get("collector", {})
     guard = ", return guard" if loss.get("return_guard") else ""
+    frames = collector.get("source_frames", 0)
+    if frames is None:  # the scripts' null: half of the warm-up
+        frames = collector.get("init_random_frames", 0) // 2
+    init = cfg.get("init_target", "scratch")
     return (
         f"advantage `{loss.get('advantage', 'soft')}`{guard}, source critic "
-        f"`{loss.get('source_critic', 'own')}`, {collector.get('source_frames', 0)} source "
-        f"warm-up frames, behaviour `{collector.get('behaviour', 'target')}`, deployed "
+        f"`{loss.get('source_critic', 'own')}`, {frames} source-acted warm-up frames, "
+        f"behaviour `{collector.get('behaviour', 'target')}`, deployed "
         f"`{cfg.get('deploy', 'target')}`"
+        + ("" if init == "scratch" else f", target actor from the source (`{init}`)")
     )
 
 
@@ -287,6 +293,17 @@ def run_section(results: ExperimentResults, folder: Path) -> list[str]:
             if (t, a) not in done
         ]
         lines += ["", "Not run yet: " + (", ".join(missing) if missing else "nothing") + "."]
+    unfinished = results.runs[results.runs.status != "completed"]
+    if not unfinished.empty:
+        lines += [
+            "",
+            "Not completed (their rows so far are included): "
+            + ", ".join(
+                f"{r.task} {r.algorithm} seed {r.seed} ({r.status})"
+                for r in unfinished.itertuples()
+            )
+            + ".",
+        ]
     return [*lines, ""]
 
 
@@ -416,6 +433,7 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     for task in results.tasks:
         lines += [f"### {task}", "", *task_table(results, task), ""]
     lines += transfer_section(results)
+    lines += authors_log_section(results)
     lines += aggregate_section(results, folder)
     if similarity is not None:
         for family_name, table in similarity.groupby("family"):

@@ -33,9 +33,11 @@ from ..models import actor_network_widths
 from ..tasks import make_env
 from .episodes import EpisodeLedger
 from .evaluation import Evaluator, on_device
+from .liveness import running_marker
 from .metrics import LossMeans, MetricsTable, summarize
 from .resume import env_state, set_env_state, truncate_table
 from .settings import RunSettings
+from .streams import stream_seed
 
 
 class RunRNG:
@@ -95,7 +97,8 @@ class Run:
             folder that already holds a run is refused.
 
     The training seed seeds the env, the replay buffer's sampling, the warm-up actions and the
-    exploration noise (`generator`, `rng`); the eval env uses `settings.eval.seed`.
+    exploration noise (`generator`, `rng`), each through its own stream (`streams.stream_seed`);
+    the eval env uses `settings.eval.seed`.
     """
 
     def __init__(
@@ -122,8 +125,10 @@ class Run:
         self.folder.mkdir(parents=True, exist_ok=True)
         self.device = resolve_device(settings.device)
         self.algorithm = settings.algorithm
-        self.seed = settings.seed
-        self.env = env if env is not None else make_env(settings.task, seed=settings.seed)
+        self.seed = seed = settings.seed
+        if env is None:
+            env = make_env(settings.task, seed=stream_seed(seed, "env"))
+        self.env = env
         self.eval_env = make_env(settings.task, seed=settings.eval.seed)  # the Evaluator's own
         self.loss = loss.to(self.device)
         self.actor = actor.to(self.device)
@@ -155,11 +160,11 @@ class Run:
             else TensorDictReplayBuffer(
                 storage=LazyTensorStorage(settings.optim.buffer_size, device=self.device),
                 batch_size=settings.optim.batch_size,
-                generator=torch.Generator().manual_seed(settings.seed),
+                generator=torch.Generator().manual_seed(stream_seed(seed, "buffer")),
             )
         )
-        self.generator = torch.Generator().manual_seed(settings.seed)
-        self.rng = RunRNG(settings.seed)
+        self.generator = torch.Generator().manual_seed(stream_seed(seed, "acting"))
+        self.rng = RunRNG(stream_seed(seed, "torch"))
         self.frames = 0
         self.updates = 0
         self.losses = LossMeans()  # between two evaluations: the tracked scalars
@@ -259,6 +264,7 @@ class Run:
                 if key != "frames":
                     self.logger.log_scalar(f"eval/{key}", value, step=row["frames"])
         self.save_checkpoint(row)
+        self.start()  # the heartbeat
         return row
 
     @property
@@ -302,10 +308,11 @@ class Run:
         tmp.replace(path)
 
     def start(self) -> None:
-        """Mark the run as running in `summary.json`."""
+        """Mark the run as running in `summary.json`, with its process, host and a heartbeat
+        (`liveness.running_marker`; refreshed at every evaluation)."""
         s = self.settings
         self.write_summary(
-            {"algorithm": self.algorithm, "task": s.task, "seed": s.seed, "status": "running"}
+            {"algorithm": self.algorithm, "task": s.task, "seed": s.seed, **running_marker()}
         )
 
     def finish(
@@ -344,9 +351,8 @@ class Run:
             },
             "loss": self.loss.state_dict(),
             "buffer": self.buffer.state_dict(),
-            "generators": {
+            "generators": {  # the buffer's own is in its state_dict
                 "acting": self.generator.get_state(),
-                "buffer": None if self.buffer._rng is None else self.buffer._rng.get_state(),
                 "torch": self.rng.state,
             },
             "env": env_state(self.env),
@@ -375,8 +381,6 @@ class Run:
         self.buffer.load_state_dict(state["buffer"])
         generators = state["generators"]
         self.generator.set_state(generators["acting"])
-        if generators["buffer"] is not None:
-            self.buffer._rng.set_state(generators["buffer"])
         self.rng.state = generators["torch"]
         set_env_state(self.env, state["env"])
         evaluation, evaluator = state["evaluation"], self.evaluator
