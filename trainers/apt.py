@@ -28,19 +28,12 @@ from script_support.typed_settings import (
     validate,
 )
 
+from aptrl_torchrl.objectives.apt_loss import DIAGNOSTICS as TRANSFER_DIAGNOSTICS
 from aptrl_torchrl.run import RelativeTransferHook, build_apt_loss, build_sac_loss, make_updater
 
-# logged at every evaluation; A_S - A_T = q_gap - alpha * log_prob_gap (soft form, `eq:adv`)
-DIAGNOSTICS = (
-    "beta",
-    "advantage_source",
-    "advantage_target",
-    "q_gap",
-    "log_prob_gap",
-    "alpha",
-    "entropy",
-    "cross_entropy",
-)
+# logged at every evaluation: APTLoss's transfer diagnostics and SAC's temperature and entropy;
+# A_S - A_T = q_gap - alpha * log_prob_gap (soft form, `eq:adv`)
+DIAGNOSTICS = (*TRANSFER_DIAGNOSTICS, "alpha", "entropy")
 
 
 @hydra.main(config_path="config", config_name="apt", version_base=None)

@@ -90,12 +90,13 @@ def gradient_step(
     return losses.detach().update(terms)
 
 
-# an APTLoss's target networks and the source networks that `init_target` copies into them
-SOURCE_OF = {
-    "actor_network_params": "source_actor_network_params",
-    "qvalue_network_params": "source_qvalue_network_params",
-    "target_qvalue_network_params": "target_source_qvalue_network_params",
-}
+# (target network, source network) pairs of an APTLoss that `init_target` copies: the actor,
+# and where the source has its own critic, the critic and its delayed copy
+ACTOR_COPY = (("actor_network_params", "source_actor_network_params"),)
+CRITIC_COPY = (
+    ("qvalue_network_params", "source_qvalue_network_params"),
+    ("target_qvalue_network_params", "target_source_qvalue_network_params"),
+)
 
 
 @torch.no_grad()
@@ -103,9 +104,9 @@ def copy_source_into_target(loss: APTLoss) -> None:
     """The source actor's weights into the target actor, in place; with the source's own
     critic (`source_critic="own"`), also that critic's and its delayed copy's into the target
     critic's (`RunSettings.init_target`)."""
-    for target, source in SOURCE_OF.items():
-        if source == "source_actor_network_params" or loss.own_source_critic:
-            getattr(loss, target).data.update_(getattr(loss, source).data)
+    pairs = ACTOR_COPY + (CRITIC_COPY if loss.own_source_critic else ())
+    for target, source in pairs:
+        getattr(loss, target).data.update_(getattr(loss, source).data)
 
 
 def random_actions(runs: Sequence[Run], spec) -> Tensor:
