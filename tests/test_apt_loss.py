@@ -381,3 +381,131 @@ def test_set_keys_reaches_both_actors():
 def test_bad_options_raise(options):
     with pytest.raises(ValueError):
         APTLoss(small_actor(0), small_critic(1), small_actor(2), **options)
+
+
+# -- several sources -----------------------------------------------------------------------
+def two_source_loss(w: torch.Tensor, **options) -> APTLoss:
+    """Two linear sources on the shared critic Q_k(s, a) = w . a + offsets[k]."""
+    g = torch.Generator().manual_seed(3)
+    actor, *sources = (
+        linear_actor(torch.randn(ACT, OBS, generator=g), torch.randn(ACT, generator=g))
+        for _ in range(3)
+    )
+    critic = make_critic(OBS, ACT, hidden=())
+    loss = APTLoss(
+        actor, critic, sources, alpha_init=ALPHA, fixed_alpha=True, source_critic="shared", **options
+    )
+    set_linear_critic(loss.qvalue_network_params, w, (0.5, -0.25))
+    loss.make_value_estimator(gamma=0.99)
+    return loss
+
+
+@pytest.mark.parametrize("choice", ["all", "cup"])
+def test_two_sources_against_known_critic(mode_actions, choice):
+    """Each source's beta_i = exp(mean Q(a_mu_i) - Q(a_pi)) ("q" form); the transfer term is
+    sum_i beta_i * J2_i ("all") or, per state, only the best positive gap's ("cup")."""
+    w = torch.tensor([0.7, -1.3])
+    loss = two_source_loss(w, advantage="q", source_choice=choice, beta_reduction="sample")
+    batch = random_batch(64)
+    out = loss(batch.clone())
+    obs = batch["observation"]
+
+    def mode(params):
+        flat = {k[-1]: v for k, v in params.items(True, True)}
+        return torch.tanh(obs @ flat["weight"][:ACT].T + flat["bias"][:ACT])
+
+    a_pi = mode(loss.actor_network_params)
+    gaps = torch.stack([(mode(loss.source_params(i)) - a_pi) @ w for i in range(2)])  # [2, B]
+    betas = gaps.exp()
+    if choice == "cup":
+        best = gaps.argmax(0)
+        betas = betas * (torch.nn.functional.one_hot(best, 2).T.bool() & (gaps > 0))
+    assert 0 < int((gaps[0] > gaps[1]).sum()) < 64  # each source is the better one somewhere
+    for i in range(2):
+        torch.testing.assert_close(out[f"beta{i}"], betas[i].mean())
+        torch.testing.assert_close(out[f"q_gap{i}"], gaps[i].mean())
+    torch.testing.assert_close(out["beta"], betas.sum(0).mean())
+    # J2_i per sample: -log pi(a_mu_i | s) with the target actor's TanhNormal
+    dist = loss.actor_network.get_dist(batch.clone())
+    j2 = torch.stack(
+        [-tanh_normal_log_prob(dist, mode(loss.source_params(i))) for i in range(2)]
+    )
+    torch.testing.assert_close(out["loss_transfer"], (betas * j2).sum(0).mean())
+
+
+def test_critic_guided_choice_picks_the_best_positive_source():
+    from aptrl_torchrl.objectives.functional import critic_guided_choice
+
+    gap = torch.tensor([[1.0, -1.0, 2.0, -0.5], [3.0, -2.0, 1.0, -0.1]])
+    expected = torch.tensor([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, 0.0]])
+    torch.testing.assert_close(critic_guided_choice(gap), expected)
+
+
+def own_two_source_loss(seed: int = 0, **options) -> APTLoss:
+    loss = APTLoss(
+        small_actor(seed),
+        small_critic(seed + 1),
+        [small_actor(seed + 2), small_actor(seed + 3)],
+        source_qvalue_network=[small_critic(seed + 4), small_critic(seed + 5)],
+        alpha_init=0.5,
+        **options,
+    )
+    loss.make_value_estimator(gamma=0.99)
+    return loss
+
+
+def test_each_source_trains_only_its_own_networks():
+    """J1 and the own critics' losses of source 1 do not change when source 0 changes, and
+    each source's terms reach only its own actor and critic."""
+    batch = random_batch(32)
+
+    def source_grads(loss) -> dict[str, torch.Tensor]:
+        loss.zero_grad(set_to_none=True)
+        torch.manual_seed(0)
+        out = loss(batch.clone())
+        (out["loss_source_actor"] + out["loss_source_qvalue"]).backward()
+        return {k: v.grad for k, v in loss.named_parameters() if v.grad is not None}
+
+    loss = own_two_source_loss()
+    before = source_grads(loss)
+    assert {k.split("_network")[0] for k in before} == {
+        "source_actor",
+        "source1_actor",
+        "source_qvalue",
+        "source1_qvalue",
+    }
+    with torch.no_grad():
+        for p in loss.source_actor_network_params.values(True, True):
+            p.add_(torch.randn_like(p))
+    after = source_grads(loss)
+    for name, grad in before.items():
+        changed = not torch.allclose(after[name], grad)
+        assert changed == name.startswith("source_"), name
+
+
+def test_a_list_of_one_source_is_the_single_source_loss():
+    single = APTLoss(
+        small_actor(0), small_critic(1), small_actor(2), source_qvalue_network=small_critic(3)
+    )
+    listed = APTLoss(
+        small_actor(0), small_critic(1), [small_actor(2)], source_qvalue_network=[small_critic(3)]
+    )
+    batch = random_batch(16)
+    outs = []
+    for loss in (single, listed):
+        loss.make_value_estimator(gamma=0.99)
+        torch.manual_seed(5)
+        outs.append(loss(batch.clone()))
+    assert listed.num_sources == 1 and set(outs[0].keys()) == set(outs[1].keys())
+    for key, value in outs[0].items():
+        torch.testing.assert_close(outs[1][key], value, msg=key)
+
+
+def test_several_sources_need_one_critic_each():
+    with pytest.raises(ValueError, match="one entry per source"):
+        APTLoss(
+            small_actor(0),
+            small_critic(1),
+            [small_actor(2), small_actor(3)],
+            source_qvalue_network=[small_critic(4)],
+        )

@@ -54,6 +54,7 @@ def make_loss(
     high: float = 1.0,
     loss_function: str = "l2",
     source_hidden: tuple[int, ...] | None = None,
+    sources: int = 1,
     **options,
 ):
     actor, critic = small_actor(seed, low, high), small_critic(seed + 1)
@@ -69,13 +70,14 @@ def make_loss(
         )
     else:
         torch.manual_seed(seed + 2)
-        source = make_actor(OBS, spec, source_hidden or HIDDEN)
+        source = [make_actor(OBS, spec, source_hidden or HIDDEN) for _ in range(sources)]
         if options.get("source_critic", "own") == "own" and options.get("sync_source", True):
-            options["source_qvalue_network"] = small_critic(seed + 3)
+            critics = [small_critic(seed + 3 + 10 * i) for i in range(sources)]
+            options["source_qvalue_network"] = critics if sources > 1 else critics[0]
         loss = APTLoss(
             actor,
             critic,
-            source,
+            source if sources > 1 else source[0],
             action_spec=spec,
             delay_qvalue=True,
             loss_function=loss_function,
@@ -85,7 +87,7 @@ def make_loss(
     with torch.no_grad():  # targets unlike the critic, and a non-zero temperature
         targets = [loss.target_qvalue_network_params]
         if getattr(loss, "own_source_critic", False):
-            targets.append(loss.target_source_qvalue_network_params)
+            targets += [loss.source_params(i, "target_qvalue") for i in range(loss.num_sources)]
         for params in targets:
             for p in params.values(True, True):
                 p.add_(0.05 * torch.randn_like(p))
@@ -162,6 +164,54 @@ def test_fused_equals_apt_loss(options):
         torch.testing.assert_close(fused_g[name], grad, atol=TOL, rtol=TOL, msg=name)
     if not loss.sync_source:  # no gradient reaches a frozen source
         assert all(p.grad is None for p in fused.source.parameters())
+
+
+MULTI_SOURCE_OPTIONS = [
+    {},
+    {"source_choice": "cup"},
+    {"advantage": "worth", "return_guard": True},
+    {"source_critic": "shared"},
+    AUTHORS,
+    {"beta_grad": True, "beta_reduction": "sample"},
+    {"sync_source": False, "beta": 0.5},
+    {"source_hidden": (8, 8, 8)},
+]
+
+
+@pytest.mark.parametrize(
+    "options",
+    MULTI_SOURCE_OPTIONS,
+    ids=lambda o: ",".join(f"{k}={v}" for k, v in o.items()) or "default",
+)
+def test_fused_equals_apt_loss_with_several_sources(options):
+    """Three sources per run, K=2 runs: each run's losses, per-source diagnostics and
+    gradients are `APTLoss`'s."""
+    losses = [make_loss("apt", seed=seed, sources=3, **options) for seed in (0, 20)]
+    for loss in losses:  # measured gaps that cap some betas and not others
+        loss.source_rate_gap.copy_(torch.tensor([float("inf"), 0.0, -3.0]))
+    batches = [random_batch(24, seed=1), random_batch(24, seed=2)]
+    singles, noises, grads = [], [], []
+    for loss, batch in zip(losses, batches, strict=True):
+        out, draws, grad = eager(loss, batch)
+        singles.append(out)
+        noises.append(draws)
+        grads.append(grad)
+    fused = FusedUpdate(losses, lr=3e-4, alpha_lr=3e-4)
+    fused.source_rate_gap.copy_(torch.stack([loss.source_rate_gap for loss in losses], 1))
+    fused_out = fused(torch.stack(batches), noise=[torch.stack(d) for d in zip(*noises)])
+    assert set(fused_out.keys()) == set(singles[0].keys())
+    assert {"beta0", "beta2", "cross_entropy1"} <= set(fused_out.keys())
+    for k, single in enumerate(singles):
+        for key, value in single.items():
+            torch.testing.assert_close(fused_out[key][k], value, atol=TOL, rtol=TOL, msg=key)
+    sum(v.sum() for k, v in fused_out.items() if k.startswith("loss_")).backward()
+    for p in fused.parameters():
+        p.data.copy_(p.grad if p.grad is not None else torch.zeros_like(p))
+    fused.write_back()
+    for loss, grad in zip(losses, grads, strict=True):
+        params = {k: v.detach() for k, v in loss.named_parameters() if v.requires_grad}
+        for name, value in grad.items():
+            torch.testing.assert_close(params[name], value, atol=TOL, rtol=TOL, msg=name)
 
 
 @pytest.mark.parametrize("measured", [float("inf"), 0.0, -3.0])

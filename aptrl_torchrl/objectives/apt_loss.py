@@ -43,6 +43,7 @@ are in `docs/design.md`.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import torch
@@ -68,6 +69,8 @@ DIAGNOSTICS = (
     "log_prob_gap",
     "cross_entropy",
 )
+# with several sources, each source's own columns too: beta0, advantage_source0, ...
+SOURCE_DIAGNOSTICS = ("beta", "advantage_source", "q_gap", "cross_entropy")
 SOURCE_CRITICS = ("shared", "own")
 UPDATE_ORDERS = ("parallel", "sequential")
 # `update_order="sequential"`, the authors' code: one optimiser step per stage, each stage's
@@ -126,7 +129,11 @@ class APTLoss(SACLoss):
     Args:
         actor_network: the target actor pi_phi (a `ProbabilisticActor` with a `TanhNormal`).
         qvalue_network: one Q(s, a) network; cloned into SAC's twin critic Q_theta.
-        source_actor_network: the source actor mu_psi, same in/out keys as the actor.
+        source_actor_network: the source actor mu_psi, same in/out keys as the actor; or a
+            list of S source actors (several sources, this library's extension; the paper
+            names them future work). Each source i has its own parameters (source 0 the
+            ``source_actor_network_params``, source i > 0 ``source<i>_actor_network_params``),
+            its own critic, and its own beta_i; the transfer term is sum_i beta_i * J2_i.
         beta: ``"advantage"`` for beta_t = exp(A_S - A_T) (eq. `eq:adv`), or a float for a
             fixed beta (the paper's ablation, Fig. `fig:ablationstudy`). ``beta=0.0`` with
             ``sync_source=False`` gives exactly SAC's losses and gradients.
@@ -154,10 +161,11 @@ class APTLoss(SACLoss):
             the source (3735 -> -28 within ~1k updates, module docstring). Needs no
             `source_qvalue_network`.
         source_qvalue_network: the source critic's Q(s, a) module (``source_critic="own"``
-            with ``sync_source``).
+            with ``sync_source``); a list, one per source, with several sources.
         source_qvalue_params: the source's trained twin-critic weights, stacked as
             `qvalue_network_params` (`checkpoint.load_source_critic`); loaded into the source
-            critic and its target. Without them both start from `source_qvalue_network`.
+            critic and its target. Without them both start from `source_qvalue_network`. A
+            list, one per source (or None), with several sources.
         source_update_start: J1(psi) counts only from this many updates on (a delayed
             source update; the source critic trains from the start). The count is the
             buffer `num_updates`, which every forward with gradients enabled increments.
@@ -172,6 +180,9 @@ class APTLoss(SACLoss):
             code): one step per stage of `SEQUENTIAL_STAGES`, each computed after the
             previous stages' steps; `num_updates` then counts one update per round of stages
             (`count_update`).
+        source_choice: with several sources, ``"all"`` (default): every source's
+            beta_i * J2_i; ``"cup"``: at each state only the source with the largest
+            positive A_S - A_T (CUP's critic-guided choice, `functional.critic_guided_choice`).
         **sac_kwargs: any `SACLoss` option (``alpha_init``, ``fixed_alpha``, ...).
 
     The forward returns ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
@@ -180,7 +191,12 @@ class APTLoss(SACLoss):
     diagnostics ``beta``, ``advantage_source``, ``advantage_target``, ``q_gap`` and
     ``log_prob_gap`` (`functional.advantage_parts`, on the actor loss's draws) and
     ``cross_entropy`` (J2). Random draws, in order: the bootstrap action of pi, a_pi, a_mu,
-    the bootstrap action of mu (own critic), then a_pi' and a_mu' (``beta_grad``).
+    the bootstrap action of mu (own critic), then a_pi' and a_mu' (``beta_grad``); with several
+    sources, a_mu and the bootstrap of mu source by source. With several sources the
+    diagnostics ``beta`` (summed over sources), ``advantage_source`` and ``q_gap`` (of the
+    source worth most) are followed by each source's ``beta<i>``, ``advantage_source<i>``,
+    ``q_gap<i>`` and ``cross_entropy<i>``; ``loss_source_actor`` and ``loss_source_qvalue``
+    are summed over sources.
     """
 
     @dataclass
@@ -199,7 +215,8 @@ class APTLoss(SACLoss):
         self,
         actor_network: ProbabilisticTensorDictSequential,
         qvalue_network: TensorDictModule,
-        source_actor_network: ProbabilisticTensorDictSequential,
+        source_actor_network: ProbabilisticTensorDictSequential
+        | list[ProbabilisticTensorDictSequential],
         *,
         beta: str | float = "advantage",
         advantage: str = "soft",
@@ -209,14 +226,18 @@ class APTLoss(SACLoss):
         beta_grad: bool = False,
         sync_source: bool = True,
         source_critic: str = "own",
-        source_qvalue_network: TensorDictModule | None = None,
-        source_qvalue_params: TensorDictBase | None = None,
+        source_qvalue_network: TensorDictModule | list[TensorDictModule] | None = None,
+        source_qvalue_params: TensorDictBase | list[TensorDictBase | None] | None = None,
         source_update_start: int = 0,
         log_prob_eps: float = 1e-6,
         return_guard: bool = False,
         update_order: str = "parallel",
+        source_choice: str = "all",
         **sac_kwargs,
     ) -> None:
+        sources = _as_list(source_actor_network)
+        source_critics = _as_list(source_qvalue_network, len(sources), "source_qvalue_network")
+        source_params = _as_list(source_qvalue_params, len(sources), "source_qvalue_params")
         if isinstance(beta, str) and beta not in BETA_MODES:
             raise ValueError(f"beta must be 'advantage' or a float, got {beta!r}.")
         if not isinstance(beta, str) and not (math.isfinite(beta) and beta >= 0):
@@ -226,6 +247,7 @@ class APTLoss(SACLoss):
         _check_choice("beta_reduction", beta_reduction, F.BETA_REDUCTIONS)
         _check_choice("source_critic", source_critic, SOURCE_CRITICS)
         _check_choice("update_order", update_order, UPDATE_ORDERS)
+        _check_choice("source_choice", source_choice, F.SOURCE_CHOICES)
         if not beta_max > 0:
             raise ValueError(f"beta_max must be > 0, got {beta_max}.")
         if source_update_start < 0:
@@ -237,13 +259,13 @@ class APTLoss(SACLoss):
                 "sync_source=True, source_critic='own' and beta_grad=False; with other "
                 "options choose another advantage (e.g. 'soft', the paper's eq. eq:adv)."
             )
-        if own and source_qvalue_network is None:
+        if own and any(critic is None for critic in source_critics):
             raise ValueError(
                 "source_critic='own' trains the source with its own pretrained critic: pass "
                 "source_qvalue_network and source_qvalue_params (`load_source_critic`), or choose "
                 "source_critic='shared' or sync_source=False."
             )
-        if not own and (source_qvalue_network, source_qvalue_params) != (None, None):
+        if not own and any(x is not None for x in source_critics + source_params):
             raise ValueError(
                 "source_qvalue_network and source_qvalue_params are used only with "
                 "source_critic='own' and sync_source."
@@ -258,6 +280,7 @@ class APTLoss(SACLoss):
             beta_grad,
             log_prob_eps,
             return_guard,
+            source_choice,
         )
         self.sync_source = sync_source
         self.update_order = update_order
@@ -265,33 +288,51 @@ class APTLoss(SACLoss):
         self.own_source_critic = own
         self.source_update_start = int(source_update_start)
         self.register_buffer("num_updates", torch.zeros((), dtype=torch.long))
-        # `return_guard`: the source's measured reward-rate gap (its updater sets it)
-        self.register_buffer("source_rate_gap", torch.full((), math.inf))
-        self.convert_to_functional(source_actor_network, "source_actor_network")
+        self.num_sources = len(sources)
+        # `return_guard`: each source's measured reward-rate gap (its updater sets it); one
+        # source: a scalar
+        shape = () if self.num_sources == 1 else (self.num_sources,)
+        self.register_buffer("source_rate_gap", torch.full(shape, math.inf))
+        self._vmap_source_critics = []
+        for i, (actor, critic, params) in enumerate(
+            zip(sources, source_critics, source_params, strict=True)
+        ):
+            name = source_name(i)
+            with warnings.catch_warnings():  # torchrl warns of names the class does not
+                warnings.filterwarnings("ignore", "The name source", UserWarning)  # annotate
+                warnings.filterwarnings("ignore", "The name target_source", UserWarning)
+                self.convert_to_functional(actor, f"{name}_actor_network")
+                if own:
+                    self.convert_to_functional(
+                        critic,
+                        f"{name}_qvalue_network",
+                        self.num_qvalue_nets,
+                        create_target_params=True,
+                    )
+            if not sync_source:
+                getattr(self, f"{name}_actor_network_params").requires_grad_(False)
+            if own:
+                self._vmap_source_critics.append(
+                    _vmap_func(
+                        getattr(self, f"{name}_qvalue_network"),
+                        (None, 0),
+                        randomness=self.vmap_randomness,
+                    )
+                )
+                if params is not None:  # the target starts equal to the critic
+                    target = self._modules[f"target_{name}_qvalue_network_params"]
+                    for own_params in (getattr(self, f"{name}_qvalue_network_params"), target):
+                        own_params.data.update_(params)
         self._set_in_keys()
-        if not sync_source:
-            self.source_actor_network_params.requires_grad_(False)
-        if own:
-            self.convert_to_functional(
-                source_qvalue_network,
-                "source_qvalue_network",
-                self.num_qvalue_nets,
-                create_target_params=True,
-            )
-            self._vmap_source_qnetworkN0 = _vmap_func(
-                self.source_qvalue_network, (None, 0), randomness=self.vmap_randomness
-            )
-            if source_qvalue_params is not None:  # the target starts equal to the critic
-                target = self._modules["target_source_qvalue_network_params"]
-                for params in (self.source_qvalue_network_params, target):
-                    params.data.update_(source_qvalue_params)
 
     # -- keys -----------------------------------------------------------------------------
     def _set_in_keys(self):
         super()._set_in_keys()
-        source = self.__dict__.get("_modules", {}).get("source_actor_network")
-        if source is not None:  # None while SACLoss.__init__ sets its keys
-            self._in_keys = sorted(set(self._in_keys) | set(source.in_keys), key=str)
+        modules = self.__dict__.get("_modules", {})  # no source while SACLoss.__init__ runs
+        for i in range(getattr(self, "num_sources", 0)):
+            source = modules.get(f"{source_name(i)}_actor_network")
+            if source is not None:
+                self._in_keys = sorted(set(self._in_keys) | set(source.in_keys), key=str)
 
     @property
     def out_keys(self):
@@ -301,9 +342,30 @@ class APTLoss(SACLoss):
                 keys.append("loss_source_actor")
             if self.own_source_critic:
                 keys.append("loss_source_qvalue")
-            keys += ["alpha", "entropy", "beta", "advantage_source", "advantage_target"]
-            self._out_keys = keys + ["q_gap", "log_prob_gap", "cross_entropy"]
+            self._out_keys = keys + ["alpha", "entropy", *self.diagnostics]
         return self._out_keys
+
+    @property
+    def diagnostics(self) -> list[str]:
+        """The forward's detached diagnostics: `DIAGNOSTICS`, then with several sources each
+        source's `SOURCE_DIAGNOSTICS` (``beta0``, ``beta1``, ...)."""
+        per_source = [
+            f"{key}{i}" for i in range(self.num_sources) for key in SOURCE_DIAGNOSTICS
+        ]
+        return list(DIAGNOSTICS) + (per_source if self.num_sources > 1 else [])
+
+    # -- the sources ----------------------------------------------------------------------
+    @property
+    def source_actors(self) -> list[TensorDictModule]:
+        """The source actors mu_psi_i, source 0 first."""
+        return [getattr(self, f"{source_name(i)}_actor_network") for i in range(self.num_sources)]
+
+    def source_params(self, i: int, kind: str = "actor") -> TensorDictParams:
+        """Source `i`'s parameters: its ``"actor"``, its own ``"qvalue"`` critic or that
+        critic's ``"target_qvalue"`` delayed copy."""
+        if kind == "target_qvalue":
+            return getattr(self, f"target_{source_name(i)}_qvalue_network_params")
+        return getattr(self, f"{source_name(i)}_{kind}_network_params")
 
     @out_keys.setter
     def out_keys(self, values):
@@ -351,33 +413,38 @@ class APTLoss(SACLoss):
         self,
         tensordict,
         a_pi: Tensor,
-        a_mu: Tensor,
+        mus: list[_Draw],
         differentiate_mu: bool = False,
         params=None,
         differentiate_pi: bool = True,
     ) -> tuple[Tensor, Tensor]:
-        """min Q(s, a_pi) and min Q(s, a_mu) of the target critic with its weights detached
-        (or of `params`, e.g. the target critic's), differentiable in the actions that ask for
-        it (a_mu only with `differentiate_mu`), in one critic call."""
+        """min Q(s, a_pi) [B] and min Q(s, a_mu) [S, B] of the target critic with its weights
+        detached (or of `params`, e.g. the target critic's), differentiable in the actions
+        that ask for it (the sources' only with `differentiate_mu`), in one critic call."""
         if params is None:
             params = self._cached_detached_qvalue_params
+        actions = [a_pi if differentiate_pi else a_pi.detach()]
+        actions += [mu.action if differentiate_mu else mu.action.detach() for mu in mus]
         both = self._min_q(
-            tensordict.expand(2, *tensordict.shape),
-            torch.stack(
-                [
-                    a_pi if differentiate_pi else a_pi.detach(),
-                    a_mu if differentiate_mu else a_mu.detach(),
-                ]
-            ),
+            tensordict.expand(len(actions), *tensordict.shape),
+            torch.stack(actions),
             params,
             self._vmap_qnetworkN0,
         )
-        return both.unbind(0)
+        return both[0], both[1:]
 
-    def _own_q_mu(self, tensordict, mu: _Draw) -> Tensor:
-        """min Q_S(s, a_mu) of the source's own critic, its weights detached."""
-        params = self.source_qvalue_network_params.detach()
-        return self._min_q(tensordict, mu.action, params, self._vmap_source_qnetworkN0)
+    def _own_q_mu(self, tensordict, mu: _Draw, i: int) -> Tensor:
+        """min Q_S(s, a_mu) of source `i`'s own critic, its weights detached."""
+        params = self.source_params(i, "qvalue").detach()
+        return self._min_q(tensordict, mu.action, params, self._vmap_source_critics[i])
+
+    def _sample_sources(self, tensordict, grad: bool) -> list[_Draw]:
+        """A reparametrised action of each source (differentiable in psi with `grad`)."""
+        with torch.set_grad_enabled(grad and torch.is_grad_enabled()):
+            return [
+                self._sample(actor, self.source_params(i), tensordict)
+                for i, actor in enumerate(self.source_actors)
+            ]
 
     # -- forward --------------------------------------------------------------------------
     def count_update(self) -> None:
@@ -397,13 +464,10 @@ class APTLoss(SACLoss):
         )
         tensordict.set(self.tensor_keys.priority, td_error)
         pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
-        with torch.set_grad_enabled(self.sync_source and torch.is_grad_enabled()):
-            mu = self._sample(
-                self.source_actor_network, self.source_actor_network_params, tensordict
-            )
+        mus = self._sample_sources(tensordict, self.sync_source)
         # J1(psi) on the shared critic differentiates Q(s, a_mu) in a_mu
         shared = self.sync_source and not self.own_source_critic
-        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mu.action, shared)
+        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mus, shared)
         out = {
             "loss_actor": F.sac_actor_loss(pi.log_prob, q_pi, self._alpha).mean(),
             "loss_qvalue": loss_qvalue,
@@ -413,14 +477,17 @@ class APTLoss(SACLoss):
         }
         q_mu_own = None
         if self.own_source_critic:
-            q_mu_own = self._own_q_mu(tensordict, mu)[None]
-            out["loss_source_qvalue"], _ = self._critic_loss(
-                tensordict,
-                self.source_actor_network,
-                self.source_actor_network_params,
-                self.source_qvalue_network_params,
-                self.target_source_qvalue_network_params,
-                self._vmap_source_qnetworkN0,
+            q_mu_own = torch.stack([self._own_q_mu(tensordict, mu, i) for i, mu in enumerate(mus)])
+            out["loss_source_qvalue"] = sum(
+                self._critic_loss(
+                    tensordict,
+                    actor,
+                    self.source_params(i),
+                    self.source_params(i, "qvalue"),
+                    self.source_params(i, "target_qvalue"),
+                    self._vmap_source_critics[i],
+                )[0]
+                for i, actor in enumerate(self.source_actors)
             )
         terms = transfer_terms(
             self.transfer,
@@ -432,8 +499,8 @@ class APTLoss(SACLoss):
             self._alpha,
             pi.draws(),
             q_pi,
-            mu.draws(source=True),
-            q_mu[None],
+            _stack_draws(mus),
+            q_mu,
             q_mu_own,
             pi.centre,
             pi.half_range,
@@ -446,28 +513,63 @@ class APTLoss(SACLoss):
         if torch.is_grad_enabled() and self.update_order == "parallel":
             self.count_update()
         out.update(alpha=self._alpha, entropy=-pi.log_prob.detach().mean())
-        out.update((key, terms[key].mean()) for key in DIAGNOSTICS)  # of the one source
+        out.update(source_diagnostics(terms, self.num_sources, lambda t: t.mean(-1)))
         return TensorDict(out, batch_size=[])
 
     def _redraw(self, tensordict) -> tuple[Draws, Draws, Tensor, Tensor]:
         """`beta_grad`'s own draws for the advantages: a_pi' (differentiable), a_mu'
         (detached) and the target critic's Q at both (`composition.Redraw`)."""
         pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
-        with torch.no_grad():
-            mu = self._sample(
-                self.source_actor_network, self.source_actor_network_params, tensordict
-            )
-        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mu.action)
-        return pi.draws(), mu.draws(source=True), q_pi, q_mu[None]
+        mus = self._sample_sources(tensordict, grad=False)
+        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mus)
+        return pi.draws(), _stack_draws(mus), q_pi, q_mu
 
     def _target_values(self, tensordict, a_pi: Tensor, a_mu: Tensor) -> tuple[Tensor, Tensor]:
-        """The target critic's min Q at a_pi and at the one source's a_mu [1, ...]
+        """The target critic's min Q at a_pi and at the sources' a_mu [S, ...]
         (`composition.TargetValues`, the ``"authors"`` advantage)."""
         target = self.target_qvalue_network_params
-        q_pi, q_mu = self._actor_side_q(
-            tensordict, a_pi, a_mu[0], params=target, differentiate_pi=self.transfer.beta_grad
+        mus = [_Draw(a, *(None,) * 5) for a in a_mu.unbind(0)]
+        return self._actor_side_q(
+            tensordict, a_pi, mus, params=target, differentiate_pi=self.transfer.beta_grad
         )
-        return q_pi, q_mu[None]
+
+
+def source_name(i: int) -> str:
+    """The name of source `i`'s parameters: ``source`` (source 0), ``source<i>`` (i > 0)."""
+    return "source" if i == 0 else f"source{i}"
+
+
+def source_diagnostics(terms: dict[str, Tensor], num_sources: int, reduce) -> dict[str, Tensor]:
+    """`transfer_terms`' per-source diagnostics [S, ...] as the loss reports them, each
+    reduced over its samples by `reduce`: one source, `DIAGNOSTICS` of that source; several,
+    ``beta`` summed over sources, the others of the source worth most (the largest mean
+    A_S - A_T), then each source's `SOURCE_DIAGNOSTICS` (``beta0``, ``q_gap1``, ...)."""
+    reduced = {key: reduce(terms[key]) for key in DIAGNOSTICS}  # [S, ...]
+    if num_sources == 1:
+        return {key: value[0] for key, value in reduced.items()}
+    worth = reduced["advantage_source"] - reduced["advantage_target"]
+    best = worth.argmax(0, keepdim=True)
+    out = {key: value.gather(0, best)[0] for key, value in reduced.items()}
+    out["beta"] = reduced["beta"].sum(0)
+    for i in range(num_sources):
+        out.update((f"{key}{i}", reduced[key][i]) for key in SOURCE_DIAGNOSTICS)
+    return out
+
+
+def _as_list(value, length: int | None = None, name: str = "") -> list:
+    """`value` as a list (one item: a list of one); with `length`, None as that many Nones."""
+    if value is None and length is not None:
+        return [None] * length
+    values = list(value) if isinstance(value, (list, tuple)) else [value]
+    if length is not None and len(values) != length:
+        raise ValueError(f"{name} needs one entry per source ({length}), got {len(values)}.")
+    return values
+
+
+def _stack_draws(draws: list[_Draw]) -> Draws:
+    """The sources' draws with the sources axis first, [S, ...] (`composition.Draws`)."""
+    fields = ("action", "log_prob", "loc", "scale")
+    return Draws(*(torch.stack([getattr(d, f) for d in draws]) for f in fields))
 
 
 def _check_choice(name: str, value: str, choices: tuple[str, ...]) -> None:

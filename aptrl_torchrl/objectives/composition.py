@@ -88,6 +88,10 @@ def transfer_terms(
             the sources' detached), so that the gradient of beta * J2 is unbiased.
         target_values: the target critic's values at (a_pi, a_mu), for ``"authors"``.
 
+    With several sources, ``options.source_choice="all"`` sums every source's beta_i * J2_i;
+    ``"cup"`` keeps, at each sample, only the source with the largest positive A_S - A_T
+    (`functional.critic_guided_choice`).
+
     Returns ``loss_transfer`` (beta * J2 summed over sources), ``loss_source_actor`` (J1(psi)
     summed over sources, zero before the gate opens; with ``source_update.sync``), and per
     source the detached ``beta``, ``advantage_source``, ``advantage_target``, ``q_gap``,
@@ -137,6 +141,8 @@ def transfer_terms(
         half_range,
         source_rate_gap,
     )
+    if options.source_choice == "cup":  # one source per state, where it is worth more
+        beta = beta * F.critic_guided_choice((advantage_source - advantage_target).detach())
     out["loss_transfer"] = (beta * cross_entropy).sum(0)
     q_gap, log_prob_gap = F.advantage_parts(q_pi, pi.log_prob, q_mu, mu.log_prob)
     sources = mu.log_prob.shape[:1]

@@ -27,6 +27,7 @@ ACTION_EPS = torch.finfo(torch.float32).resolution
 ADVANTAGE_FORMS = ("soft", "q", "authors", "worth")
 J2_FORMS = ("cross_entropy", "bce")
 BETA_REDUCTIONS = ("batch", "sample")
+SOURCE_CHOICES = ("all", "cup")
 
 
 # -- the TanhNormal policy ------------------------------------------------------------------
@@ -182,6 +183,16 @@ def transfer_weight(gap: Tensor, reduction: str, log_beta_max: float) -> Tensor:
     return gap.clamp(max=log_beta_max).exp()
 
 
+def critic_guided_choice(gap: Tensor) -> Tensor:
+    """CUP's per-state choice among several sources (Zhang et al., critic-guided policy reuse):
+    1 for the source with the largest A_S - A_T at each sample where that gap is positive (the
+    source is worth more than the target actor there), else 0; `gap` [S, ..., B] -> [S, ..., B].
+    """
+    best = gap.argmax(0, keepdim=True)
+    chosen = torch.zeros_like(gap, dtype=torch.bool).scatter_(0, best, True)
+    return (chosen & (gap > 0)).to(gap.dtype)
+
+
 def policy_cross_entropy(
     loc_pi: Tensor,
     scale_pi: Tensor,
@@ -217,6 +228,7 @@ class TransferOptions:
     beta_grad: bool = False  # differentiate beta * J2 through beta (through A_T) into phi
     log_prob_eps: float = 1e-6  # `tanh_normal_log_prob_at`'s clip inside the box
     return_guard: bool = False  # beta <= exp(the source's measured reward-rate gap)
+    source_choice: str = "all"  # several sources: "all" weighted by their betas | "cup"
 
 
 def transfer_term(

@@ -39,7 +39,13 @@ from torchrl.objectives import SACLoss
 from torchrl.objectives.value import TD0Estimator
 
 from ..objectives import functional as F
-from ..objectives.apt_loss import DIAGNOSTICS, LOSS_TERMS, APTLoss, stage_keys, update_stages
+from ..objectives.apt_loss import (
+    LOSS_TERMS,
+    APTLoss,
+    source_diagnostics,
+    stage_keys,
+    update_stages,
+)
 from ..objectives.composition import Draws, SourceUpdate, transfer_terms
 
 
@@ -57,11 +63,18 @@ def _linear_leaves(params: TensorDictBase, single: bool) -> list[tuple[Tensor, T
 
 
 def _split_draws(sample: Sequence[Tensor], k: int) -> tuple[Draws, Draws]:
-    """The 2K-member draws (action, log_prob, loc, scale) as the K target actors' and the K
-    sources' (with a sources axis of one)."""
+    """The (1 + S)K-member draws (action, log_prob, loc, scale): the K target actors first,
+    then the runs' S sources run by run, as the K target actors' [K, ...] and the sources'
+    with the sources axis first [S, K, ...]."""
     pi = Draws(*(t[:k] for t in sample))
-    mu = Draws(*(t[k:][None] for t in sample))
+    mu = Draws(*(t[k:].unflatten(0, (k, -1)).transpose(0, 1) for t in sample))
     return pi, mu
+
+
+def _run_major(x: Tensor) -> Tensor:
+    """[S, K, ...] (sources axis first) -> [K * S, ...], run by run (the sources' ensembles'
+    member order)."""
+    return x.transpose(0, 1).flatten(0, 1)
 
 
 class EnsembleMLP(nn.Module):
@@ -138,6 +151,7 @@ def action_box(actor: nn.Module) -> tuple[Tensor, Tensor]:
 
 # APTLoss options that every run of one ensemble must share
 APT_OPTIONS = (
+    "num_sources",
     "transfer",
     "sync_source",
     "own_source_critic",
@@ -152,15 +166,17 @@ TRAINED_BY = {
     "loss_actor": ("actor",),
     "loss_transfer": ("actor",),
 }
-# each ensemble of `FusedUpdate` and the loss parameters it mirrors (targets are buffers)
+# the target actor's and critics' ensembles and the loss parameters each mirrors (targets are
+# buffers; the sources' are `SOURCE_KINDS`)
 NETWORKS = {
     "actor": "actor_network_params",
     "critic": "qvalue_network_params",
     "target_critic": "target_qvalue_network_params",
-    "source": "source_actor_network_params",
-    "source_critic": "source_qvalue_network_params",
-    "target_source_critic": "target_source_qvalue_network_params",
 }
+
+
+# the sources' ensembles: `APTLoss.source_params` kinds (S sources per run, run by run)
+SOURCE_KINDS = {"source": "actor", "source_critic": "qvalue", "target_source_critic": "target_qvalue"}
 
 
 class FusedUpdate(nn.Module):
@@ -225,15 +241,17 @@ class FusedUpdate(nn.Module):
         if self.log_alpha.requires_grad:
             groups.append({"params": [self.log_alpha], "lr": alpha_lr})
         self.own_source_critic = False
+        self.s = first.num_sources if self.apt else 0
         if self.apt:
             for name in APT_OPTIONS:
                 setattr(self, name, getattr(first, name))
             self.num_updates = int(first.num_updates)
-            self.register_buffer("source_rate_gap", torch.full((self.k,), float("inf")))
+            shape = (self.k,) if self.s == 1 else (self.s, self.k)  # each source's, [S, K]
+            self.register_buffer("source_rate_gap", torch.full(shape, float("inf")))
             self._mirror("source")
             self.source.requires_grad_(self.sync_source)
-            self.same_widths = all(  # then both actors run as one ensemble of 2K members
-                t.shape == s.shape
+            self.same_widths = all(  # then all actors run as one ensemble of (1 + S)K members
+                t.shape[1:] == s.shape[1:]
                 for t, s in zip(self.actor.weights(), self.source.weights(), strict=True)
             )
             source_params = self.source.weights() if self.sync_source else []
@@ -252,6 +270,12 @@ class FusedUpdate(nn.Module):
         """Each run's (weight, bias) layers of the loss parameters that ensemble `name` mirrors,
         with a leading member dim: 1 for an actor (a view), 2 for a twin critic."""
         single = "critic" not in name
+        if name in SOURCE_KINDS:  # each run's sources, run by run
+            return [
+                _linear_leaves(loss.source_params(i, SOURCE_KINDS[name]), single)
+                for loss in self.losses
+                for i in range(self.s)
+            ]
         return [_linear_leaves(getattr(loss, NETWORKS[name]), single) for loss in self.losses]
 
     def _mirror(self, name: str) -> None:
@@ -317,14 +341,23 @@ class FusedUpdate(nn.Module):
         if self.apt:
             self.num_updates = int(self.losses[0].num_updates)
 
+    def source_outputs(self, observation: Tensor) -> Tensor:
+        """Every run's sources' network outputs at `observation` [K, N, obs] -> [S, K, N, 2A]."""
+        out = self.source(observation.repeat_interleave(self.s, 0))
+        return out.unflatten(0, (self.k, self.s)).transpose(0, 1)
+
     @torch.no_grad()
-    def deterministic_actions(self, observation: Tensor, source: bool = False) -> Tensor:
+    def deterministic_actions(self, observation: Tensor, source: int | None = None) -> Tensor:
         """Each run's deterministic action [K, N, A] at `observation` [K, N, obs], in one
         ensemble call: centre + half_range * tanh(loc), what its torchrl actor (with `source`:
-        its source actor mu_psi) acts under `ExplorationType.DETERMINISTIC`."""
-        if source and not self.apt:
+        its source actor mu_psi of that index) acts under `ExplorationType.DETERMINISTIC`."""
+        if source is not None and not self.apt:
             raise ValueError("Only APT-RL runs have a source actor.")
-        loc, scale = self.head((self.source if source else self.actor)(observation))
+        if source is None:
+            net_out = self.actor(observation)
+        else:
+            net_out = self.source_outputs(observation)[int(source)]
+        loc, scale = self.head(net_out)
         no_noise = torch.zeros_like(loc)
         return F.tanh_normal_action(loc, scale, no_noise, self.centre, self.half_range)
 
@@ -392,11 +425,11 @@ class FusedUpdate(nn.Module):
             )
         }
         if self.apt:
-            net_out, eps = self._both_actors(obs), torch.cat([draw(), draw()])
+            net_out, eps = self._all_actors(obs), self._actor_noise(draw)
         else:
             net_out, eps = self.actor(obs), draw()
         sample = self._sample(net_out, eps)
-        q = self._actor_side_q(obs, sample[0], self.critic)  # [M, K, B]
+        q = self._actor_side_q(obs, self._group_major(sample[0]), self.critic)  # [1 + S, K, B]
         q_pi, log_pi = q[0], sample[1][: self.k]
         out["loss_actor"] = F.sac_actor_loss(log_pi, q_pi, alpha).mean(-1)
         out["loss_alpha"] = F.temperature_loss(
@@ -407,13 +440,28 @@ class FusedUpdate(nn.Module):
         out.update(alpha=alpha.squeeze(-1), entropy=-log_pi.detach().mean(-1))
         return TensorDict(out, batch_size=[self.k])
 
-    def _both_actors(self, obs: Tensor) -> Tensor:
-        """pi_phi's and mu_psi's outputs [2K, B, 2A]: one ensemble of 2K members when their
-        widths agree, two calls when the source checkpoint has other widths."""
+    def _all_actors(self, obs: Tensor) -> Tensor:
+        """pi_phi's and the sources' outputs [(1 + S)K, B, 2A] (the sources run by run): one
+        ensemble of (1 + S)K members when their widths agree, two calls when the source
+        checkpoints have other widths."""
+        source_obs = obs.repeat_interleave(self.s, 0)
         if self.same_widths:
             pairs = zip(self.actor.weights(), self.source.weights(), strict=True)
-            return self.actor(torch.cat([obs, obs]), [torch.cat(pair) for pair in pairs])
-        return torch.cat([self.actor(obs), self.source(obs)])
+            return self.actor(torch.cat([obs, source_obs]), [torch.cat(pair) for pair in pairs])
+        return torch.cat([self.actor(obs), self.source(source_obs)])
+
+    def _actor_noise(self, draw) -> Tensor:
+        """The standard-normal draws of a_pi, then of each source's a_mu (`APTLoss`'s order),
+        laid out as `_all_actors`' members."""
+        pi = draw()
+        return torch.cat([pi, _run_major(torch.stack([draw() for _ in range(self.s)]))])
+
+    def _group_major(self, actions: Tensor) -> Tensor:
+        """`_all_actors`' member layout [(1 + S)K, ...] -> group by group (pi, then source 0,
+        1, ...), each the K runs, as `_actor_side_q` takes them."""
+        k = self.k
+        sources = actions[k:].unflatten(0, (k, self.s)).transpose(0, 1).flatten(0, 1)
+        return torch.cat([actions[:k], sources])
 
     def _actor_side_q(self, obs: Tensor, actions: Tensor, critic: EnsembleMLP) -> Tensor:
         """min of a twin critic with detached weights at [M*K, B] actions -> [M, K, B].
@@ -428,36 +476,67 @@ class FusedUpdate(nn.Module):
         q = self._twin(x, critic, detached).min(1).values  # [K, M*B]
         return q.view(k, m, n).transpose(0, 1)
 
+    def _source_critic_loss(self, batch, alpha, draw) -> Tensor:
+        """The sources' own critics' SAC critic loss [K] (summed over each run's sources),
+        bootstrapped with each source's next action; one draw per source, in source order."""
+        s = self.s
+        repeated = batch if s == 1 else batch.apply(
+            lambda t: t.repeat_interleave(s, 0), batch_size=[self.k * s, *batch.batch_size[1:]]
+        )
+        noise = _run_major(torch.stack([draw() for _ in range(s)]))
+        loss = self._critic_loss(
+            repeated,
+            alpha.repeat_interleave(s, 0),
+            self.source,
+            self.source_critic,
+            self.target_source_critic,
+            noise,
+        )
+        return loss.view(self.k, s).sum(1)
+
+    def _own_q(self, obs: Tensor, a_mu: Tensor) -> Tensor:
+        """min Q_S of each source's own critic (weights detached) at its a_mu [S, K, B, A] ->
+        [S, K, B]."""
+        x = torch.cat([obs.repeat_interleave(self.s, 0), _run_major(a_mu)], -1)
+        detached = [w.detach() for w in self.source_critic.weights()]
+        q = self._twin(x, self.source_critic, detached).min(1).values  # [K*S, B]
+        return q.unflatten(0, (self.k, self.s)).transpose(0, 1)
+
     def _transfer(self, batch, alpha, q, sample, draw) -> dict[str, Tensor]:
-        """APT-RL's terms [K] (`composition.transfer_terms`, as `APTLoss`), the source's own
+        """APT-RL's terms [K] (`composition.transfer_terms`, as `APTLoss`), the sources' own
         critic loss first, in `APTLoss`'s order of random draws."""
         k, obs = self.k, batch["observation"]
-        actions, _, locs, scales = sample
+        pi, mu = _split_draws(sample, k)
         out = {}
-        q_mu_own = None  # the source's own critic at a_mu, with a sources axis of one
+        q_mu_own = None  # each source's own critic at its a_mu, [S, K, B]
         if self.own_source_critic:
-            out["loss_source_qvalue"] = self._critic_loss(
-                batch, alpha, self.source, self.source_critic, self.target_source_critic, draw()
-            )
-            q_mu_own = self._actor_side_q(obs, actions[k:], self.source_critic)[0][None]
+            out["loss_source_qvalue"] = self._source_critic_loss(batch, alpha, draw)
+            q_mu_own = self._own_q(obs, mu.action)
+
+        def q_at(a_pi: Tensor, a_mu: Tensor, critic: EnsembleMLP) -> tuple[Tensor, Tensor]:
+            """min Q of `critic` (detached) at a_pi [K, ...] and a_mu [S, K, ...]."""
+            values = self._actor_side_q(obs, torch.cat([a_pi, a_mu.flatten(0, 1)]), critic)
+            return values[0], values[1:]
 
         def redraw() -> tuple[Draws, Draws, Tensor, Tensor]:
-            """The advantages' own draws: pi's differentiable, mu's detached."""
-            adv_locs = torch.cat([locs[:k], locs[k:].detach()])
-            adv_scales = torch.cat([scales[:k], scales[k:].detach()])
-            adv_actions, adv_log_probs = F.tanh_normal_rsample(
-                adv_locs, adv_scales, torch.cat([draw(), draw()]), self.centre, self.half_range
+            """The advantages' own draws: pi's differentiable, the sources' detached."""
+            eps = self._actor_noise(draw)
+            adv_pi = F.tanh_normal_rsample(pi.loc, pi.scale, eps[:k], self.centre, self.half_range)
+            mu_eps = eps[k:].unflatten(0, (k, self.s)).transpose(0, 1)
+            locs, scales = mu.loc.detach(), mu.scale.detach()
+            adv_mu = F.tanh_normal_rsample(locs, scales, mu_eps, self.centre, self.half_range)
+            adv_q_pi, adv_q_mu = q_at(adv_pi[0], adv_mu[0], self.critic)
+            return (
+                Draws(*adv_pi, pi.loc, pi.scale),
+                Draws(*adv_mu, locs, scales),
+                adv_q_pi,
+                adv_q_mu,
             )
-            adv_q = self._actor_side_q(obs, adv_actions, self.critic)
-            adv = (adv_actions, adv_log_probs, adv_locs, adv_scales)
-            return *_split_draws(adv, k), adv_q[0], adv_q[1][None]
 
         def target_values(a_pi: Tensor, a_mu: Tensor) -> tuple[Tensor, Tensor]:
-            target_q = self._actor_side_q(obs, torch.cat([a_pi, a_mu[0]]), self.target_critic)
-            return target_q[0], target_q[1][None]
+            return q_at(a_pi, a_mu, self.target_critic)
 
         started = self.num_updates >= self.source_update_start
-        pi, mu = _split_draws(sample, k)
         terms = transfer_terms(
             self.transfer,
             SourceUpdate(self.sync_source, self.own_source_critic, started),
@@ -465,7 +544,7 @@ class FusedUpdate(nn.Module):
             pi,
             q[0],
             mu,
-            q[1][None],
+            q[1:],
             q_mu_own,
             self.centre,
             self.half_range,
@@ -475,7 +554,7 @@ class FusedUpdate(nn.Module):
             target_values=target_values,
         )
         out.update((key, terms[key].mean(-1)) for key in LOSS_TERMS if key in terms)
-        out.update((key, terms[key].mean(-1)[0]) for key in DIAGNOSTICS)  # of the one source
+        out.update(source_diagnostics(terms, self.s, lambda t: t.mean(-1)))
         return out
 
     def _keep_grads_of(self, stage: Sequence[str]) -> None:
