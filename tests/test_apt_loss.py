@@ -393,7 +393,13 @@ def two_source_loss(w: torch.Tensor, **options) -> APTLoss:
     )
     critic = make_critic(OBS, ACT, hidden=())
     loss = APTLoss(
-        actor, critic, sources, alpha_init=ALPHA, fixed_alpha=True, source_critic="shared", **options
+        actor,
+        critic,
+        sources,
+        alpha_init=ALPHA,
+        fixed_alpha=True,
+        source_critic="shared",
+        **options,
     )
     set_linear_critic(loss.qvalue_network_params, w, (0.5, -0.25))
     loss.make_value_estimator(gamma=0.99)
@@ -427,9 +433,7 @@ def test_two_sources_against_known_critic(mode_actions, choice):
     torch.testing.assert_close(out["beta"], betas.sum(0).mean())
     # J2_i per sample: -log pi(a_mu_i | s) with the target actor's TanhNormal
     dist = loss.actor_network.get_dist(batch.clone())
-    j2 = torch.stack(
-        [-tanh_normal_log_prob(dist, mode(loss.source_params(i))) for i in range(2)]
-    )
+    j2 = torch.stack([-tanh_normal_log_prob(dist, mode(loss.source_params(i))) for i in range(2)])
     torch.testing.assert_close(out["loss_transfer"], (betas * j2).sum(0).mean())
 
 

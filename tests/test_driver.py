@@ -227,16 +227,16 @@ def test_fused_runs_are_evaluated_in_one_call_with_their_torchrl_actors_returns(
 
     observation = torch.randn(2, 3, runs[0].env.observation_spec["observation"].shape[-1])
     with set_exploration_type(ExplorationType.DETERMINISTIC):
-        for (_, act), name in zip(groups, ("policy", "source_policy"), strict=True):
+        for (_, act), source in zip(groups, (None, 0), strict=True):
             one_by_one = [
-                getattr(run.evaluator, name)(run.env.reset().set("observation", obs))["action"]
+                run.evaluator.policy_of(source)(run.env.reset().set("observation", obs))["action"]
                 for run, episode_obs in zip(runs, observation, strict=True)
                 for obs in episode_obs
             ]
             torch.testing.assert_close(act(observation), torch.stack(one_by_one).view(2, 3, -1))
 
     s = runs[0].settings.eval
-    policies = [getattr(run.evaluator, name) for run, name in driver.evaluated]
+    policies = [run.evaluator.policy_of(source) for run, source in driver.evaluated]
     args = (make_env(TASK, num_envs=len(policies) * 2), policies, 2, s.seed, 50)
     batched = evaluate_policies(*args, batched_actions=groups)
     torch.testing.assert_close(batched, evaluate_policies(*args), rtol=1e-5, atol=1e-4)
@@ -281,7 +281,7 @@ def test_the_actor_worth_more_acts_from_the_start_of_an_episode(tmp_path, fast):
     state = run.env.reset().unsqueeze(0)
 
     def acts_as_source(is_init: bool, worth: float) -> bool:
-        run.source_worth = worth
+        run.source_worths = [worth]
         state["is_init"] = torch.full_like(state["done"], is_init)
         action = updater.act(state.clone())["action"]
         return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
@@ -299,7 +299,7 @@ def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
     run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
     target, source = torch.tensor([1.0, 3.0]), torch.tensor([10.0, 30.0])
     for worth, deployed in ((None, source), (0.5, source), (-0.5, target)):
-        run.source_worth = worth
+        run.source_worths = None if worth is None else [worth]
         row = run.evaluate(target, source)
         assert row["eval_return"] == deployed.mean().item()
         assert (row["target_eval_return"], row["source_eval_return"]) == (2.0, 20.0)

@@ -198,7 +198,9 @@ def test_fused_equals_apt_loss_with_several_sources(options):
         grads.append(grad)
     fused = FusedUpdate(losses, lr=3e-4, alpha_lr=3e-4)
     fused.source_rate_gap.copy_(torch.stack([loss.source_rate_gap for loss in losses], 1))
-    fused_out = fused(torch.stack(batches), noise=[torch.stack(d) for d in zip(*noises)])
+    fused_out = fused(
+        torch.stack(batches), noise=[torch.stack(d) for d in zip(*noises, strict=True)]
+    )
     assert set(fused_out.keys()) == set(singles[0].keys())
     assert {"beta0", "beta2", "cross_entropy1"} <= set(fused_out.keys())
     for k, single in enumerate(singles):

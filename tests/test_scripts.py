@@ -122,6 +122,35 @@ def test_apt_runs_from_a_source_checkpoint(sac_runs, tmp_path, robot, target, op
         assert scratch[-1]["updates"] == rows[-1]["updates"]
 
 
+@pytest.mark.parametrize("options", [[], ["fast=false", "loss.source_choice=cup"]])
+def test_apt_with_two_sources_logs_each_source(sac_runs, tmp_path, options):
+    """source=[a,b]: each source's eval return and beta in metrics.csv, in both update paths."""
+    source = sac_runs["halfcheetah"][0] / "checkpoint.pt"
+    run_script("apt.py", tmp_path, f"source=[{source},{source}]", "tau.mode=off", *options)
+    rows = read_metrics(tmp_path)
+    assert int(rows[-1]["frames"]) == 300
+    for row in rows:
+        returns = [float(row[f"source{i}_eval_return"]) for i in (0, 1)]
+        assert float(row["source_eval_return"]) in returns
+        assert int(float(row["deployed_source_index"])) in (0, 1)
+    assert rows[0]["source0_eval_return"] == rows[0]["source1_eval_return"]  # one checkpoint
+    last = rows[-1]
+    betas = [float(last[f"beta{i}"]) for i in (0, 1)]
+    assert float(last["beta"]) == pytest.approx(sum(betas), rel=1e-4)
+
+
+def test_only_apt_takes_several_sources(sac_runs, tmp_path):
+    source = sac_runs["halfcheetah"][0] / "checkpoint.pt"
+    done = run_script(
+        "finetune.py",
+        tmp_path,
+        f"source=[{source},{source}]",
+        "collector.learning_starts=100",
+        check=False,
+    )
+    assert done.returncode != 0 and "starts from one source" in done.stderr
+
+
 def test_apt_reference_mode_uses_a_finished_baseline(sac_runs, tmp_path):
     run_dir = sac_runs["halfcheetah"][0]
     source = run_dir / "checkpoint.pt"

@@ -1,5 +1,8 @@
 """APT-RL on a target task: `python trainers/apt.py task=halfcheetah/damping/T2 loss.beta=1.0`.
 
+Several sources: `source=[a.pt,b.pt]`, each with its own critic and beta_i (`APTLoss`);
+`loss.source_choice=cup` keeps, at each state, only the source worth most.
+
 With `tau.mode=live` (default) every APT-RL run has a scratch-SAC sibling run (`<run>/scratch`)
 in the same driver, and tau is computed from the two runs' metrics at each evaluation; with
 `baseline=<run folder>`, against that finished run.
@@ -23,17 +26,19 @@ from script_support.training import build_runs, train
 from script_support.typed_settings import (
     apt_options,
     sac_settings,
-    source_path,
+    source_paths,
     tau_options,
     validate,
 )
 
-from aptrl_torchrl.objectives.apt_loss import DIAGNOSTICS as TRANSFER_DIAGNOSTICS
+from aptrl_torchrl.objectives.apt_loss import diagnostics_of
 from aptrl_torchrl.run import RelativeTransferHook, build_apt_loss, build_sac_loss, make_updater
 
-# logged at every evaluation: APTLoss's transfer diagnostics and SAC's temperature and entropy;
-# A_S - A_T = q_gap - alpha * log_prob_gap (soft form, `eq:adv`)
-DIAGNOSTICS = (*TRANSFER_DIAGNOSTICS, "alpha", "entropy")
+
+def diagnostics(sources: int) -> tuple[str, ...]:
+    """Logged at every evaluation: APTLoss's transfer diagnostics (each source's too) and SAC's
+    temperature and entropy; A_S - A_T = q_gap - alpha * log_prob_gap (soft form, `eq:adv`)."""
+    return (*diagnostics_of(sources), "alpha", "entropy")
 
 
 @hydra.main(config_path="config", config_name="apt", version_base=None)
@@ -45,13 +50,14 @@ def main(cfg: DictConfig) -> None:
     cfg = launch.cfg
     validate(cfg, "apt")
     torch.set_num_threads(cfg.threads)
-    source, sac, options = source_path(cfg), sac_settings(cfg), apt_options(cfg)
+    sources, sac, options = source_paths(cfg), sac_settings(cfg), apt_options(cfg)
     label = "apt" if options["beta"] == "advantage" else f"apt-beta{options['beta']:g}"
 
     def build_apt(env):
-        return build_apt_loss(env, source, sac, **options)
+        return build_apt_loss(env, sources, sac, **options)
 
-    runs = build_runs(cfg, label, build_apt, tracked=DIAGNOSTICS, source_eval=True, launch=launch)
+    tracked = diagnostics(len(sources))
+    runs = build_runs(cfg, label, build_apt, tracked=tracked, source_eval=True, launch=launch)
     updaters, hooks = [make_updater(runs, cfg.fast)], []
     if cfg.baseline is not None:
         baseline = Path(hydra.utils.to_absolute_path(cfg.baseline))

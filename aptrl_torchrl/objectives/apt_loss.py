@@ -347,12 +347,8 @@ class APTLoss(SACLoss):
 
     @property
     def diagnostics(self) -> list[str]:
-        """The forward's detached diagnostics: `DIAGNOSTICS`, then with several sources each
-        source's `SOURCE_DIAGNOSTICS` (``beta0``, ``beta1``, ...)."""
-        per_source = [
-            f"{key}{i}" for i in range(self.num_sources) for key in SOURCE_DIAGNOSTICS
-        ]
-        return list(DIAGNOSTICS) + (per_source if self.num_sources > 1 else [])
+        """The forward's detached diagnostics (`diagnostics_of` its sources)."""
+        return diagnostics_of(self.num_sources)
 
     # -- the sources ----------------------------------------------------------------------
     @property
@@ -532,6 +528,13 @@ class APTLoss(SACLoss):
         return self._actor_side_q(
             tensordict, a_pi, mus, params=target, differentiate_pi=self.transfer.beta_grad
         )
+
+
+def diagnostics_of(num_sources: int) -> list[str]:
+    """`APTLoss`'s detached diagnostics: `DIAGNOSTICS`, then with several sources each
+    source's `SOURCE_DIAGNOSTICS` (``beta0``, ``advantage_source0``, ..., ``beta1``, ...)."""
+    per_source = [f"{key}{i}" for i in range(num_sources) for key in SOURCE_DIAGNOSTICS]
+    return list(DIAGNOSTICS) + (per_source if num_sources > 1 else [])
 
 
 def source_name(i: int) -> str:

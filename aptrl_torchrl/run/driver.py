@@ -132,9 +132,11 @@ class Driver:
         self.total_frames, self.frames_per_batch = collect.total_frames, collect.frames_per_batch
         self.env = collection_env([run.env for run in self.runs])
         # every run's policy, then every source: each task's policies x episodes in one env
-        with_source = [run for run in self.runs if run.source_actor is not None]
-        self.evaluated = [(run, "policy") for run in self.runs]
-        self.evaluated += [(run, "source_policy") for run in with_source]
+        # (run, None): its policy; (run, i): its source i
+        self.evaluated: list[tuple[Run, int | None]] = [(run, None) for run in self.runs]
+        sources = max((len(run.source_actors) for run in self.runs), default=0)
+        for i in range(sources):
+            self.evaluated += [(run, i) for run in self.runs if len(run.source_actors) > i]
         episodes = self.runs[0].settings.eval.episodes
         self.eval_groups: list[tuple[list[int], EnvBase]] = []  # rows of `evaluated`, env
         for task in dict.fromkeys(run.settings.task for run in self.runs):
@@ -236,14 +238,15 @@ class Driver:
         """
         for updater in self.updaters:
             updater.sync()
-        by_run: dict[int, dict[str, torch.Tensor]] = {}
+        by_run: dict[int, dict[int | None, torch.Tensor]] = {}
         for (rows, _), returns in zip(self.eval_groups, self.evaluate_groups(), strict=True):
             for row, row_returns in zip(rows, returns, strict=True):
-                run, name = self.evaluated[row]
-                by_run.setdefault(id(run), {})[name] = row_returns
+                run, source = self.evaluated[row]
+                by_run.setdefault(id(run), {})[source] = row_returns
         for run in self.runs:
             mine = by_run[id(run)]
-            run.evaluate(mine["policy"], mine.get("source_policy"))
+            sources = [mine[i] for i in range(len(run.source_actors))]
+            run.evaluate(mine[None], sources or None)
         for hook in self.relative_transfer:
             hook.update()
         if self.resume_file is not None:
@@ -257,7 +260,9 @@ class Driver:
         s = self.runs[0].settings.eval
         out = []
         for rows, env in self.eval_groups:
-            policies = [getattr(self.evaluated[r][0].evaluator, self.evaluated[r][1]) for r in rows]
+            policies = [
+                self.evaluated[r][0].evaluator.policy_of(self.evaluated[r][1]) for r in rows
+            ]
             groups = self._batched_actions(rows)
             out.append(evaluate_policies(env, policies, s.episodes, s.seed, s.max_steps, groups))
         return out
@@ -273,8 +278,9 @@ class Driver:
         groups = []
         for updater in self.updaters:
             act = getattr(updater, "deterministic_actions", None)
-            for name, source in (("policy", False), ("source_policy", True)):
-                members = [row_of.get((id(run), name)) for run in updater.runs]
+            sources = len(updater.runs[0].source_actors)
+            for source in (None, *range(sources)):
+                members = [row_of.get((id(run), source)) for run in updater.runs]
                 if act is not None and None not in members:
                     groups.append((members, partial(act, source=source)))
         return groups

@@ -13,25 +13,33 @@ from tensordict import TensorDictBase
 ACTORS = ("source", "target", "random")
 
 
+def source_actor_name(i: int) -> str:
+    """The ledger's name of source `i`: ``source`` (source 0), ``source<i>`` (i > 0)."""
+    return "source" if i == 0 else f"source{i}"
+
+
 class EpisodeLedger:
     """The actor of each collected frame (`acted`, one call per frame), the return of the
     last finished training episode that one actor played throughout (`last_return`), and each
     actor's mean reward per step over its last `window` frames (`reward_rate`).
 
     Episodes that changed actor midway (e.g. across the end of the warm-up) have no return;
-    their frames still count for the reward rates.
+    their frames still count for the reward rates. With `sources` > 1 the actors are
+    ``source`` (source 0), ``source1``, ... (`source_actor_name`), ``target`` and ``random``.
     """
 
-    def __init__(self, window: int = 1000) -> None:
+    def __init__(self, window: int = 1000, sources: int = 1) -> None:
+        self.actors = (*(source_actor_name(i) for i in range(sources)), *ACTORS[1:])
+        self.sources = sources
         self._pending: list[str] = []  # this batch's actors, frame by frame
         self._episode: str | None = None  # the actor of the running episode, or "mixed"
         self.returns: dict[str, float] = {}
         self.window = window
-        self.rewards: dict[str, deque] = {a: deque(maxlen=window) for a in ACTORS}
+        self.rewards: dict[str, deque] = {a: deque(maxlen=window) for a in self.actors}
 
     def acted(self, actor: str) -> None:
-        if actor not in ACTORS:
-            raise ValueError(f"actor must be one of {ACTORS}, got {actor!r}.")
+        if actor not in self.actors:
+            raise ValueError(f"actor must be one of {self.actors}, got {actor!r}.")
         self._pending.append(actor)
 
     def observe(self, batch: TensorDictBase) -> None:
@@ -55,7 +63,7 @@ class EpisodeLedger:
             elif actor != self._episode:
                 self._episode = "mixed"
             if done:
-                if self._episode in ACTORS:
+                if self._episode in self.actors:
                     self.returns[self._episode] = total
                 self._episode = None
         self._pending.clear()
@@ -69,17 +77,24 @@ class EpisodeLedger:
         rewards = self.rewards[actor]
         return sum(rewards) / len(rewards) if rewards else math.nan
 
-    def source_rate_gap(self) -> float:
-        """The source's reward rate minus the target actor's (before the target actor acted:
-        the random warm-up's); +inf without evidence on either side."""
-        source = self.reward_rate("source")
+    def source_rate_gap(self, source: int = 0) -> float:
+        """Source `source`'s reward rate minus the target actor's (before the target actor
+        acted: the random warm-up's); +inf without evidence on either side."""
+        rate = self.reward_rate(source_actor_name(source))
         other = self.reward_rate("target" if self.rewards["target"] else "random")
-        gap = source - other
+        gap = rate - other
         return math.inf if math.isnan(gap) else gap
 
-    def source_earns_more(self) -> bool:
-        """The source earned at least the other actor's reward per step (`source_rate_gap`)."""
-        return self.source_rate_gap() >= 0
+    def best_source(self) -> int:
+        """The source with the largest measured reward rate (source 0 without evidence)."""
+        rates = [self.reward_rate(source_actor_name(i)) for i in range(self.sources)]
+        known = [(rate, -i) for i, rate in enumerate(rates) if not math.isnan(rate)]
+        return -max(known)[1] if known else 0
+
+    def source_earns_more(self, source: int | None = None) -> bool:
+        """Source `source` (None: `best_source`) earned at least the other actor's reward per
+        step (`source_rate_gap`)."""
+        return self.source_rate_gap(self.best_source() if source is None else source) >= 0
 
     def state_dict(self) -> dict[str, Any]:
         rewards = {a: list(r) for a, r in self.rewards.items()}

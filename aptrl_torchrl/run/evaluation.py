@@ -111,14 +111,17 @@ def evaluate_policies(
 
 
 class Evaluator:
-    """Evaluates a policy (and a `source_policy`, APT-RL's mu_psi) and appends a row to `table`.
+    """Evaluates a policy (and `source_policy`, APT-RL's mu_psi, or a list of sources) and
+    appends a row to `table`.
 
     Each row holds frames, updates, wall time, the eval return's mean and std, and the `extra`
     scalars given (e.g. the mean beta since the last eval). With a source (APT-RL), also
     `target_eval_return` (the target actor), `source_eval_return` (mu_psi, on the same
     episodes) and `deployed_source` (1: the source is the deployed policy, whose return is
-    `eval_return`). A source whose return falls below half its first value raises a
-    `SourceErosionWarning` once.
+    `eval_return`). With several sources, `source_eval_return` is the leading source's (the
+    one deployed, or that would be: `source_index`, also in `deployed_source_index`) and each
+    source's return is in `source<i>_eval_return`. A source whose return falls below half its
+    first value raises a `SourceErosionWarning` once per source.
     """
 
     def __init__(
@@ -127,15 +130,24 @@ class Evaluator:
         policy: Callable,
         table: MetricsTable,
         settings: EvalSettings,
-        source_policy: Callable | None = None,
+        source_policy: Callable | Sequence[Callable] | None = None,
     ) -> None:
         self.env, self.policy, self.table = env, policy, table
-        self.source_policy = source_policy
+        if source_policy is None:
+            self.source_policies: list[Callable] = []
+        elif isinstance(source_policy, (list, tuple)):
+            self.source_policies = list(source_policy)
+        else:
+            self.source_policies = [source_policy]
         self.settings = settings
         self.start = time.perf_counter()
         self.first_row: dict[str, float] | None = None
         self.last_row: dict[str, float] | None = None
-        self._erosion_warned = False
+        self._erosion_warned: set[int] = set()
+
+    def policy_of(self, source: int | None) -> Callable:
+        """The evaluated policy (None) or source `source`'s."""
+        return self.policy if source is None else self.source_policies[source]
 
     def returns(self, policy: Callable) -> torch.Tensor:
         s = self.settings
@@ -147,41 +159,55 @@ class Evaluator:
         updates: int,
         extra: dict[str, float] | None = None,
         returns: torch.Tensor | None = None,
-        source_returns: torch.Tensor | None = None,
+        source_returns: torch.Tensor | Sequence[torch.Tensor] | None = None,
         deploy_source: bool = False,
+        source_index: int = 0,
     ) -> dict[str, float]:
-        """A row at `frames`; `returns` (and `source_returns`) are the episodes' returns when
-        they were computed elsewhere (the `Driver` evaluates all runs together);
-        `deploy_source`: the source is the deployed policy."""
+        """A row at `frames`; `returns` (and `source_returns`, one tensor per source) are the
+        episodes' returns when they were computed elsewhere (the `Driver` evaluates all runs
+        together); `deploy_source`: source `source_index` is the deployed policy."""
         returns = self.returns(self.policy) if returns is None else returns
         row = {"frames": frames, "updates": updates, "wall_time": time.perf_counter() - self.start}
         deployed = returns
-        if self.source_policy is not None:
+        sources = self.source_policies
+        if sources:
             if source_returns is None:
-                source_returns = self.returns(self.source_policy)
-            deployed = source_returns if deploy_source else returns
+                source_returns = [self.returns(policy) for policy in sources]
+            elif isinstance(source_returns, torch.Tensor) and len(sources) == 1:
+                source_returns = [source_returns]
+            deployed = source_returns[source_index] if deploy_source else returns
         row["eval_return"] = deployed.mean().item()
         row["eval_return_std"] = deployed.std().item() if len(deployed) > 1 else 0.0
-        if self.source_policy is not None:
+        if sources:
             row["target_eval_return"] = returns.mean().item()
-            row["source_eval_return"] = source_returns.mean().item()
+            row["source_eval_return"] = source_returns[source_index].mean().item()
             row["deployed_source"] = float(deploy_source)
-            self._check_erosion(row)
+            if len(sources) > 1:
+                row["deployed_source_index"] = float(source_index)
+                for i, source in enumerate(source_returns):
+                    row[f"source{i}_eval_return"] = source.mean().item()
+            self._check_erosion(row, len(sources))
         row.update(extra or {})
         self.table.append(row)
         self.first_row = self.first_row or row
         self.last_row = row
         return row
 
-    def _check_erosion(self, row: dict[str, float]) -> None:
-        first = (self.first_row or row)["source_eval_return"]
-        now = row["source_eval_return"]
-        if not self._erosion_warned and first > 0 and now < first / 2:
-            self._erosion_warned = True
-            warnings.warn(
-                f"The source actor's eval return fell from {first:.0f} to {now:.0f} at "
-                f"{row['frames']} frames: the source update is eroding it (with "
-                "source_critic='shared' this is expected; see docs/design.md).",
-                SourceErosionWarning,
-                stacklevel=3,
-            )
+    def _check_erosion(self, row: dict[str, float], sources: int) -> None:
+        keys = (
+            ["source_eval_return"]
+            if sources == 1
+            else [f"source{i}_eval_return" for i in range(sources)]
+        )
+        for i, key in enumerate(keys):
+            first, now = (self.first_row or row)[key], row[key]
+            if i not in self._erosion_warned and first > 0 and now < first / 2:
+                self._erosion_warned.add(i)
+                name = "source actor" if sources == 1 else f"source actor {i}"
+                warnings.warn(
+                    f"The {name}'s eval return fell from {first:.0f} to {now:.0f} at "
+                    f"{row['frames']} frames: the source update is eroding it (with "
+                    "source_critic='shared' this is expected; see docs/design.md).",
+                    SourceErosionWarning,
+                    stacklevel=3,
+                )

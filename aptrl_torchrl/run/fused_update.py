@@ -175,8 +175,20 @@ NETWORKS = {
 }
 
 
+# what `_critic_loss` reads of a batch
+CRITIC_KEYS = (
+    "observation",
+    "action",
+    ("next", "observation"),
+    ("next", "reward"),
+    ("next", "terminated"),
+)
 # the sources' ensembles: `APTLoss.source_params` kinds (S sources per run, run by run)
-SOURCE_KINDS = {"source": "actor", "source_critic": "qvalue", "target_source_critic": "target_qvalue"}
+SOURCE_KINDS = {
+    "source": "actor",
+    "source_critic": "qvalue",
+    "target_source_critic": "target_qvalue",
+}
 
 
 class FusedUpdate(nn.Module):
@@ -480,9 +492,9 @@ class FusedUpdate(nn.Module):
         """The sources' own critics' SAC critic loss [K] (summed over each run's sources),
         bootstrapped with each source's next action; one draw per source, in source order."""
         s = self.s
-        repeated = batch if s == 1 else batch.apply(
-            lambda t: t.repeat_interleave(s, 0), batch_size=[self.k * s, *batch.batch_size[1:]]
-        )
+        repeated = batch
+        if s > 1:  # each run's batch once per source, run by run
+            repeated = {key: batch[key].repeat_interleave(s, 0) for key in CRITIC_KEYS}
         noise = _run_major(torch.stack([draw() for _ in range(s)]))
         loss = self._critic_loss(
             repeated,

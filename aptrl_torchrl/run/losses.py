@@ -68,22 +68,26 @@ def build_source_sac_loss(
 
 
 def build_apt_loss(
-    env: EnvBase, source: str | Path, sac: SACSettings, **apt_options: Any
+    env: EnvBase, source: str | Path | list[str | Path], sac: SACSettings, **apt_options: Any
 ) -> tuple[APTLoss, ProbabilisticActor]:
     """APT-RL: fresh target actor and twin critic of `sac.hidden` widths, the source actor of
-    the checkpoint `source` (and, for the default `source_critic="own"`, its twin critic);
-    `apt_options` are `APTLoss`'s (``beta``, ``advantage``, ``j2``, ...)."""
-    source_actor, _ = load_source(source, env)
+    the checkpoint `source` (and, for the default `source_critic="own"`, its twin critic), or
+    of each checkpoint of a list (several sources); `apt_options` are `APTLoss`'s
+    (``beta``, ``advantage``, ``j2``, ...)."""
+    paths = list(source) if isinstance(source, (list, tuple)) else [source]
+    source_actors = [load_source(path, env)[0] for path in paths]
     actor, critic = make_actor_critic(env, sac.hidden)
     own = apt_options.get("source_critic", "own") == "own"
     if own and apt_options.get("sync_source", True):
-        source_critic, source_params = load_source_critic(source)
+        critics, params = zip(*(load_source_critic(path) for path in paths), strict=True)
+        one = len(paths) == 1
         apt_options = {
             **apt_options,
-            "source_qvalue_network": source_critic,
-            "source_qvalue_params": source_params,
+            "source_qvalue_network": critics[0] if one else list(critics),
+            "source_qvalue_params": params[0] if one else list(params),
         }
-    loss = APTLoss(actor, critic, source_actor, **apt_options, **sac_options(sac, env))
+    sources = source_actors[0] if len(paths) == 1 else source_actors
+    loss = APTLoss(actor, critic, sources, **apt_options, **sac_options(sac, env))
     return _with_estimator(loss, sac), actor
 
 

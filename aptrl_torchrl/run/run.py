@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,7 +31,7 @@ from ..checkpoint import save_checkpoint
 from ..device import resolve_device
 from ..models import actor_network_widths
 from ..tasks import make_env
-from .episodes import EpisodeLedger
+from .episodes import EpisodeLedger, source_actor_name
 from .evaluation import Evaluator, on_device
 from .liveness import running_marker
 from .metrics import LossMeans, MetricsTable, summarize
@@ -87,7 +87,8 @@ class Run:
         loss: the torchrl loss its updater trains (`SACLoss`, `APTLoss`, `REPAINTLoss`).
         actor: the policy that acts, is evaluated and is saved.
         env: the training env (default: `make_env(task, seed)`).
-        source_actor: APT-RL's mu_psi, evaluated next to the actor (`source_eval_return`).
+        source_actor: APT-RL's mu_psi, evaluated next to the actor (`source_eval_return`); or
+            a list of them (several sources: `source<i>_eval_return`).
         critic_params: the critic weights saved in the checkpoint (default: the loss's
             `qvalue_network_params`).
         logger: a torchrl logger for loss and eval scalars, or None.
@@ -109,7 +110,7 @@ class Run:
         actor: torch.nn.Module,
         *,
         env: EnvBase | None = None,
-        source_actor: torch.nn.Module | None = None,
+        source_actor: torch.nn.Module | Sequence[torch.nn.Module] | None = None,
         critic_params: TensorDictBase | None = None,
         logger: Logger | None = None,
         metadata: dict[str, Any] | None = None,
@@ -132,7 +133,14 @@ class Run:
         self.eval_env = make_env(settings.task, seed=settings.eval.seed)  # the Evaluator's own
         self.loss = loss.to(self.device)
         self.actor = actor.to(self.device)
-        self.source_actor = None if source_actor is None else source_actor.to(self.device)
+        if source_actor is None:
+            sources = []
+        else:
+            sources = (
+                list(source_actor) if isinstance(source_actor, (list, tuple)) else [source_actor]
+            )
+        self.source_actors = [source.to(self.device) for source in sources]
+        self.source_actor = self.source_actors[0] if sources else None  # source 0
         choices = [settings.collect.behaviour != "target", settings.deploy != "target"]
         if any(choices) and source_actor is None:
             raise ValueError(
@@ -140,15 +148,18 @@ class Run:
                 f"source and target actors: {settings.algorithm} has no source actor."
             )
         if settings.init_target != "scratch":
-            self._check_copyable(source_actor, actor)
+            self._check_copyable(self.source_actor, actor)
         # the target actor was copied from the source at the first update (`init_target`):
         # None before that update, and for `init_target="scratch"`
         self.target_from_source: bool | None = None
-        # A_S - A_T of the last update round (None before any): who acts, what is deployed
-        self.source_worth: float | None = None
+        # each source's A_S - A_T of the last update round (None before any): who acts, what
+        # is deployed; `source_worth` is the largest, of source `acting_index` when it acts
+        self.source_worths: list[float] | None = None
         self.acting_source = False
+        self.acting_index = 0
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
-        self.ledger = EpisodeLedger()  # who acted in the training episodes, and their returns
+        # who acted in the training episodes, and their returns
+        self.ledger = EpisodeLedger(sources=getattr(loss, "num_sources", 1))
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
@@ -176,7 +187,7 @@ class Run:
             on_device(actor, self.device),
             MetricsTable(self.folder / "metrics.csv"),
             settings.eval,
-            None if source_actor is None else on_device(self.source_actor, self.device),
+            [on_device(source, self.device) for source in self.source_actors] or None,
         )
 
     def _check_copyable(self, source_actor: torch.nn.Module | None, actor: torch.nn.Module):
@@ -185,6 +196,11 @@ class Run:
             raise ValueError(
                 f"init_target={self.settings.init_target!r} starts the target actor from "
                 f"APT-RL's source actor: {self.settings.algorithm} has no source actor."
+            )
+        if len(self.source_actors) > 1:
+            raise ValueError(
+                f"init_target={self.settings.init_target!r} copies one source into the target "
+                f"actor; with {len(self.source_actors)} sources use init_target=scratch."
             )
         widths = actor_network_widths(source_actor), actor_network_widths(actor)
         if widths[0] != widths[1]:
@@ -208,7 +224,14 @@ class Run:
         """The mean loss outputs of `updates` updates; logged every `log.interval` frames."""
         self.updates += updates
         if "advantage_source" in losses.keys():
-            self.source_worth = float(losses["advantage_source"] - losses["advantage_target"])
+            target = float(losses["advantage_target"])
+            if "advantage_source0" in losses.keys():  # several sources
+                self.source_worths = [
+                    float(losses[f"advantage_source{i}"]) - target
+                    for i in range(self.loss.num_sources)
+                ]
+            else:
+                self.source_worths = [float(losses["advantage_source"]) - target]
         self.losses.add(losses)
         self._logged.add(losses)
         if self.logger is not None and self.frames >= self._next_log:
@@ -219,19 +242,43 @@ class Run:
             )
 
     @property
+    def source_worth(self) -> float | None:
+        """The largest A_S - A_T over the sources, of the last update round (None before)."""
+        return None if self.source_worths is None else max(self.source_worths)
+
+    def _worthiest_source(self) -> int:
+        """The source with the largest A_S - A_T (source 0 before any update)."""
+        worths = self.source_worths or [0.0]
+        return max(range(len(worths)), key=worths.__getitem__)
+
+    @property
+    def deployed_source_index(self) -> int:
+        """The source that is, or would be, deployed: by measured returns (`deploy="returns"`:
+        `EpisodeLedger.best_source`), else by worth."""
+        if self.settings.deploy == "returns":
+            return self.ledger.best_source()
+        return self._worthiest_source()
+
+    @property
     def deploys_source(self) -> bool:
-        """The source is the deployed policy (`RunSettings.deploy`)."""
+        """A source (`deployed_source_index`) is the deployed policy (`RunSettings.deploy`)."""
         deploy = self.settings.deploy
         if deploy == "returns":
-            return self.ledger.source_earns_more()
+            return self.ledger.source_earns_more(self.deployed_source_index)
         if deploy == "worth":
             return self.source_worth is None or self.source_worth > 0
         return False
 
+    @property
+    def acting_name(self) -> str:
+        """The ledger's name of the actor that acts now (`EpisodeLedger`)."""
+        return source_actor_name(self.acting_index) if self.acting_source else "target"
+
     def choose_behaviour(self) -> None:
-        """At an episode's start (`collector.behaviour="worth"`): the source acts if it is
-        worth more than the target actor, by the last update round's A_S - A_T."""
+        """At an episode's start (`collector.behaviour="worth"`): the source worth most acts if
+        it is worth more than the target actor, by the last update round's A_S - A_T."""
         if self.settings.collect.behaviour == "worth":
+            self.acting_index = self._worthiest_source()
             self.acting_source = self.source_worth is not None and self.source_worth > 0
 
     def count_acting(self) -> None:
@@ -252,10 +299,16 @@ class Run:
         if self.source_actor is not None:  # the share of frames the source acted, and the
             extra["source_acted"] = self.acted["source"] / max(self.acted["frames"], 1)
             self.acted = {"frames": 0, "source": 0}
-            for actor in ("source", "target"):  # last training episode each actor played
+            for actor in self.ledger.actors[:-1]:  # last training episode each actor played
                 extra[f"train_return_{actor}"] = self.ledger.last_return(actor)
         row = self.evaluator.evaluate(
-            self.frames, self.updates, extra, returns, source_returns, self.deploys_source
+            self.frames,
+            self.updates,
+            extra,
+            returns,
+            source_returns,
+            self.deploys_source,
+            self.deployed_source_index if self.source_actors else 0,
         )
         interval = self.settings.eval.interval
         self.next_eval = (self.frames // interval + 1) * interval
@@ -278,10 +331,10 @@ class Run:
         """The deployed policy (`deploy`) at `row`'s evaluation, with its critic."""
         actor, critic, deployed, critic_of = self.actor, self.critic_params, "target", "target"
         if row.get("deployed_source"):
-            actor, deployed = self.source_actor, "source"
-            own = getattr(self.loss, "source_qvalue_network_params", None)
-            if own is not None:  # a source trained without its own critic keeps the target's
-                critic, critic_of = own, "source"
+            i = int(row.get("deployed_source_index", 0))
+            actor, deployed = self.source_actors[i], "source" if i == 0 else f"source{i}"
+            if getattr(self.loss, "own_source_critic", False):  # else it keeps the target's
+                critic, critic_of = self.loss.source_params(i, "qvalue"), deployed
         hidden = actor_network_widths(actor)[1:-1]  # the actor's own (a source's may differ)
         save_checkpoint(
             self.folder / "checkpoint.pt",
@@ -359,14 +412,15 @@ class Run:
             "evaluation": {
                 "first_row": evaluator.first_row,
                 "last_row": evaluator.last_row,
-                "erosion_warned": evaluator._erosion_warned,
+                "erosion_warned": sorted(evaluator._erosion_warned),
                 "elapsed": time.perf_counter() - evaluator.start,
             },
             # the loss means since the last evaluation and log (a stop between evaluations)
             "loss_means": {"eval": self.losses.state_dict(), "log": self._logged.state_dict()},
             "actor_choice": {
-                "source_worth": self.source_worth,
+                "source_worths": self.source_worths,
                 "acting_source": self.acting_source,
+                "acting_index": self.acting_index,
                 "acted": dict(self.acted),
                 "ledger": self.ledger.state_dict(),
                 "target_from_source": self.target_from_source,
@@ -385,7 +439,10 @@ class Run:
         set_env_state(self.env, state["env"])
         evaluation, evaluator = state["evaluation"], self.evaluator
         evaluator.first_row, evaluator.last_row = evaluation["first_row"], evaluation["last_row"]
-        evaluator._erosion_warned = evaluation["erosion_warned"]
+        warned = evaluation["erosion_warned"]  # a bool in resume files of one source
+        evaluator._erosion_warned = (
+            set(warned) if isinstance(warned, list) else ({0} if warned else set())
+        )
         evaluator.start = time.perf_counter() - evaluation["elapsed"]
         if evaluator.last_row is not None:
             truncate_table(evaluator.table, evaluator.last_row["frames"])
@@ -394,7 +451,11 @@ class Run:
             self._logged.load_state_dict(state["loss_means"]["log"])
         if "actor_choice" in state:
             choice = state["actor_choice"]
-            self.source_worth, self.acting_source = choice["source_worth"], choice["acting_source"]
+            worths = choice.get("source_worths")
+            if worths is None and choice.get("source_worth") is not None:  # one source's file
+                worths = [choice["source_worth"]]
+            self.source_worths, self.acting_source = worths, choice["acting_source"]
+            self.acting_index = choice.get("acting_index", 0)
             self.acted = dict(choice["acted"])
             self.ledger.load_state_dict(choice["ledger"])
             self.target_from_source = choice.get("target_from_source")

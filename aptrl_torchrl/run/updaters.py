@@ -24,7 +24,8 @@ from torchrl.objectives import SoftUpdate
 
 from ..objectives import APTLoss
 from ..objectives import functional as F
-from ..objectives.apt_loss import stage_keys, update_stages
+from ..objectives.apt_loss import source_name, stage_keys, update_stages
+from .episodes import source_actor_name
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
 from .run import Run
@@ -145,18 +146,20 @@ class _OffPolicy:
 
     def warmup_actions(self, tensordict: TensorDictBase) -> Tensor:
         """The warm-up's actions [K, A]: APT-RL's source actor mu_psi for the first
-        `source_frames` frames (sampled, before any update), then uniform in the box."""
-        if self.runs[0].frames >= self.source_warmup:
+        `source_frames` frames (sampled, before any update), then uniform in the box. With
+        several sources, each acts for an equal share of those frames, source 0 first."""
+        frames = self.runs[0].frames
+        if frames >= self.source_warmup:
             for run in self.runs:
                 run.ledger.acted("random")
             return random_actions(self.runs, self.spec)
-        for run in self.runs:
-            run.ledger.acted("source")
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
+                i = frames * run.loss.num_sources // self.source_warmup
+                run.ledger.acted(source_actor_name(i))
                 with run.rng.active():
-                    source = run.loss.source_actor_network
+                    source = run.loss.source_actors[i]
                     actions.append(source(td.to(run.device))["action"].cpu())
         return torch.stack(actions)
 
@@ -169,7 +172,7 @@ class _OffPolicy:
             if is_init is None or bool(is_init[k].any()):
                 run.choose_behaviour()
             run.count_acting()
-            run.ledger.acted("source" if run.acting_source else "target")
+            run.ledger.acted(run.acting_name)
         return torch.tensor([run.acting_source for run in self.runs])
 
     def start_from_source(self) -> None:
@@ -184,8 +187,13 @@ class _OffPolicy:
                 copy_source_into_target(run.loss)
 
     def source_rate_gaps(self) -> Tensor:
-        """Each run's `EpisodeLedger.source_rate_gap` [K], for `APTLoss`'s return guard."""
-        return torch.tensor([run.ledger.source_rate_gap() for run in self.runs])
+        """Each run's `EpisodeLedger.source_rate_gap` [K] (several sources: [S, K]), for
+        `APTLoss`'s return guard."""
+        sources = getattr(self.runs[0].loss, "num_sources", 1)
+        gaps = torch.tensor(
+            [[run.ledger.source_rate_gap(i) for run in self.runs] for i in range(sources)]
+        )
+        return gaps[0] if sources == 1 else gaps
 
     def observe(self, batch: TensorDictBase) -> None:
         for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
@@ -204,8 +212,9 @@ class EagerUpdater(_OffPolicy):
             group_lrs = {"log_alpha": optim.alpha_lr}
             if isinstance(run.loss, APTLoss):
                 source_lr = optim.source_lr or optim.lr
-                group_lrs["source_actor_network_params"] = source_lr
-                group_lrs["source_qvalue_network_params"] = source_lr
+                for i in range(run.loss.num_sources):
+                    for kind in ("actor", "qvalue"):
+                        group_lrs[f"{source_name(i)}_{kind}_network_params"] = source_lr
             self.optimizers.append(make_optimizer(run.loss, optim.lr, group_lrs))
             self.target_updates.append(SoftUpdate(run.loss, tau=optim.target_update_rate))
 
@@ -217,7 +226,7 @@ class EagerUpdater(_OffPolicy):
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td, source in zip(self.runs, tensordict.unbind(0), sources, strict=True):
-                actor = run.loss.source_actor_network if source else run.actor
+                actor = run.loss.source_actors[run.acting_index] if source else run.actor
                 with run.rng.active():
                     actions.append(actor(td.to(run.device))["action"].cpu())
         tensordict["action"] = torch.stack(actions)
@@ -227,11 +236,12 @@ class EagerUpdater(_OffPolicy):
         self.start_from_source()
         out = []
         gaps = self.source_rate_gaps()
+        gaps = gaps if gaps.ndim == 1 else gaps.T  # [K] or [K, S]
         for run, optimizer, target, gap in zip(
             self.runs, self.optimizers, self.target_updates, gaps, strict=True
         ):
             if isinstance(run.loss, APTLoss):
-                run.loss.source_rate_gap.fill_(float(gap))
+                run.loss.source_rate_gap.copy_(gap)
             total = None
             with run.rng.active():
                 for _ in range(self.updates_per_batch):
@@ -316,8 +326,10 @@ class FusedUpdater(_OffPolicy):
         obs = tensordict["observation"].to(self.device).unsqueeze(1)  # [K, 1, obs]
         net_out = fused.actor(obs)
         if sources.any():  # `collector.behaviour="worth"`: these runs' sources act
+            indices = torch.tensor([run.acting_index for run in self.runs])
+            source_out = fused.source_outputs(obs)[indices, torch.arange(len(self.runs))]
             sources = sources.to(self.device).view(-1, 1, 1)
-            net_out = torch.where(sources, fused.source(obs), net_out)
+            net_out = torch.where(sources, source_out, net_out)
         loc, scale = fused.head(net_out)
         noise = random_normal(self.runs, loc.shape[-1:]).to(loc.device)
         action = F.tanh_normal_action(
@@ -326,7 +338,7 @@ class FusedUpdater(_OffPolicy):
         tensordict["action"] = action.cpu()
         return tensordict
 
-    def deterministic_actions(self, observation: Tensor, source: bool = False) -> Tensor:
+    def deterministic_actions(self, observation: Tensor, source: int | None = None) -> Tensor:
         """The runs' evaluation actions [K, N, A] at their observations [K, N, obs] (N envs
         each) in one batched call (`FusedUpdate.deterministic_actions`; the weights are the
         ensemble's, which `sync` writes into the torchrl actors)."""

@@ -8,7 +8,8 @@ defaults:
   - tasks: null      # a task family file: tasks=hopper_mass (trainers/config/tasks/)
 
 task: halfcheetah/damping/T1 # the target task (Tasks below)
-source: null   # a checkpoint; null: the shipped checkpoints/<robot>_source.pt of the task
+source: null   # a checkpoint, or a list [a.pt,b.pt] (several sources); null: the shipped
+               # checkpoints/<robot>_source.pt of the task
 
 loss:
   beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)
@@ -26,6 +27,8 @@ loss:
                           # target actor's) (design section 13) | false
   update_order: parallel  # parallel: one step on all terms (Algorithm 1) | sequential: the
                           # authors' order, source critic, source actor, critic, actor
+  source_choice: all      # several sources: all (sum of beta_i * J2_i) | cup (per state,
+                          # only the source worth most, where it is worth more than pi)
 optim:
   source_lr: 3.0e-4       # alpha_S of Algorithm 1
 tau:                      # relative transfer performance against scratch SAC

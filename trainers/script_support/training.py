@@ -59,7 +59,7 @@ def build_runs(
         env = make_env(cfg.task, seed=stream_seed(seed, "env"))
         torch.manual_seed(stream_seed(seed, "init"))
         loss, actor = build_loss(env)
-        source = loss.source_actor_network if source_eval else None
+        source = loss.source_actors if source_eval else None
         runs.append(
             Run(
                 settings,

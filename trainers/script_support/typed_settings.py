@@ -36,6 +36,7 @@ APT_OPTIONS = (
     "source_update_start",
     "return_guard",
     "update_order",
+    "source_choice",
 )
 
 
@@ -62,9 +63,15 @@ def validate(cfg: DictConfig, algorithm: str = "sac") -> None:
         run_settings(cfg, seeds_of(cfg)[0], algorithm, actor_choice=algorithm == "apt")
         sac_settings(cfg)
     if cfg.get("source") is not None or algorithm in ("apt", "finetune", "zeroshot", "repaint"):
-        path = source_path(cfg)
-        if not path.is_file():
-            raise ConfigError(f"source={cfg.source}: no such checkpoint file ({path}).")
+        paths = source_paths(cfg)
+        if len(paths) > 1 and algorithm != "apt":
+            raise ConfigError(
+                f"{algorithm} starts from one source; source= lists {len(paths)} (several "
+                "sources are APT-RL's: trainers/apt.py)."
+            )
+        for path in paths:
+            if not path.is_file():
+                raise ConfigError(f"source={cfg.source}: no such checkpoint file ({path}).")
 
 
 def register_config_tasks(cfg: DictConfig) -> None:
@@ -151,10 +158,23 @@ def eval_settings(cfg: DictConfig) -> EvalSettings:
     )
 
 
+def source_paths(cfg: DictConfig) -> list[Path]:
+    """`cfg.source`: one checkpoint or a list of them (relative to the launch directory), or
+    the task's shipped source."""
+    if cfg.source is None:
+        return [resolve_source(cfg.task)]
+    listed = cfg.source if OmegaConf.is_list(cfg.source) else [cfg.source]
+    if not listed:
+        raise ConfigError("source=[] lists no checkpoint.")
+    return [resolve_source(cfg.task, hydra.utils.to_absolute_path(str(s))) for s in listed]
+
+
 def source_path(cfg: DictConfig) -> Path:
-    """`cfg.source` (relative to the launch directory), or the task's shipped source."""
-    source = None if cfg.source is None else hydra.utils.to_absolute_path(cfg.source)
-    return resolve_source(cfg.task, source)
+    """The one source of `cfg` (`source_paths`)."""
+    paths = source_paths(cfg)
+    if len(paths) != 1:
+        raise ConfigError(f"This script takes one source, source= lists {len(paths)}.")
+    return paths[0]
 
 
 def apt_options(cfg: DictConfig) -> dict[str, Any]:
