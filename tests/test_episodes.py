@@ -61,3 +61,21 @@ def test_reward_rates_say_whether_the_source_earns_more():
     batch["next", "reward"] = torch.tensor([-9.0, -9.0, -9.0]).view(3, 1)
     ledger.observe(batch)
     assert ledger.reward_rate("target") == -9 and ledger.source_earns_more()
+
+
+def test_several_sources_each_have_their_reward_rate():
+    """Sources `source`, `source1`: each its own rate and gap; the best by measured rate."""
+    ledger = EpisodeLedger(window=4, sources=2)
+    assert ledger.actors == ("source", "source1", "target", "random")
+    assert ledger.best_source() == 0  # no evidence
+    for actor in ["source", "source", "source1", "source1", "random", "random"]:
+        ledger.acted(actor)
+    batch = frames([1, 0, 1, 0, 1, 0], [0, 1, 0, 1, 0, 1], [-2, -4, 3, 6, 0, 0])
+    batch["next", "reward"] = torch.tensor([-2.0, -2.0, 3.0, 3.0, 0.0, 0.0]).view(6, 1)
+    ledger.observe(batch)
+    assert (ledger.source_rate_gap(0), ledger.source_rate_gap(1)) == (-2.0, 3.0)
+    assert ledger.best_source() == 1 and ledger.source_earns_more()
+    assert not ledger.source_earns_more(0)
+    assert ledger.last_return("source1") == 6
+    with pytest.raises(ValueError, match="actor must be one of"):
+        ledger.acted("source2")

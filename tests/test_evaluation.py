@@ -89,3 +89,17 @@ def test_a_torchrl_actor_acts_alike_on_one_env_or_many():
         together = actor(state.clone())["action"]
         alone = torch.cat([actor(state[i : i + 1].clone())["action"] for i in range(5)])
     torch.testing.assert_close(together, alone, rtol=0, atol=1e-6)
+
+
+def test_several_sources_each_get_a_column_and_their_own_erosion_warning(monkeypatch, tmp_path):
+    draws = iter([5, 100, 50, 6, 90, 20])  # target, source 0, source 1, per evaluation
+    monkeypatch.setattr(evaluation, "evaluate_policy", lambda *args, **kwargs: [float(next(draws))])
+    table = MetricsTable(tmp_path / "metrics.csv")
+    sources = [object(), object()]
+    evaluator = evaluation.Evaluator(None, None, table, EvalSettings(episodes=1), sources)
+    evaluator.evaluate(0, 0, deploy_source=True, source_index=0)
+    with pytest.warns(evaluation.SourceErosionWarning, match="source actor 1's eval return"):
+        row = evaluator.evaluate(10, 5, deploy_source=True, source_index=1)
+    assert (row["source0_eval_return"], row["source1_eval_return"]) == (90, 20)
+    assert row["source_eval_return"] == row["eval_return"] == 20  # the deployed source's
+    assert (row["deployed_source_index"], row["target_eval_return"]) == (1, 6)

@@ -366,6 +366,18 @@ def test_unsupported_options_raise():
         FusedUpdate([make_loss("apt")], lr=1e-3, alpha_lr=1e-3, gamma=0.9)
     with pytest.raises(ValueError, match="same transfer"):
         FusedUpdate([make_loss("apt"), make_loss("apt", j2="bce")], lr=1e-3, alpha_lr=1e-3)
+    mixed = make_loss("apt", sources=2)
+    mixed_widths = APTLoss(  # a second source of other widths
+        small_actor(0),
+        small_critic(1),
+        [mixed.source_actor_network, make_actor(OBS, action_spec(), (8, 8))],
+        source_qvalue_network=[small_critic(2), small_critic(3)],
+        action_spec=action_spec(),
+        delay_qvalue=True,
+    )
+    mixed_widths.make_value_estimator(gamma=0.99)
+    with pytest.raises(NotImplementedError, match="equal widths"):
+        FusedUpdate([mixed_widths], lr=1e-3, alpha_lr=1e-3)
     with pytest.raises(TypeError, match="one class"):
         FusedUpdate([make_loss("apt"), make_loss("sac")], lr=1e-3, alpha_lr=1e-3)
 

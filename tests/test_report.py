@@ -253,3 +253,39 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     assert "advantage `worth`, return guard" in text
     assert "1000 source-acted warm-up frames" in text
     assert text.endswith("target actor from the source (`guarded`)")
+
+
+def test_the_multi_source_section_compares_with_the_better_single_source(tmp_path):
+    """`apt_multi` (sources a.pt, b.pt) against `apt_b` (b alone, the better single source)
+    and SAC; its early weights favour b (beta1 > beta0 up to 5k frames)."""
+    from aptrl_torchrl.analysis.report import write_report
+
+    task = "halfcheetah/reward/T1"
+    for seed in range(5):
+        r = 100 + seed
+        sac = [0, r, 2 * r, 3 * r]
+        cells = {
+            "sac": (sac, {}, None),
+            "apt_a": ([v - 50 for v in sac], {}, "a.pt"),
+            "apt_b": ([v + 200 for v in sac], {}, "b.pt"),
+            "apt_multi": (
+                [v + 400 for v in sac],
+                {"beta0": [np.nan, 0.1, 0.2, 0.1], "beta1": [np.nan, 2.0, 3.0, 1.0]},
+                "[a.pt, b.pt]",
+            ),
+        }
+        for algorithm, (returns, extra, source) in cells.items():
+            folder = tmp_path / task / algorithm / f"seed{seed}"
+            write_run(folder, returns, beta=[1.0] * 4, task=task, extra=extra)
+            if source is not None:
+                config = folder / "config.yaml"
+                config.write_text(config.read_text() + f"source: {source}\n")
+    report = write_report(tmp_path).read_text()
+    section = report.split("## Several sources")[1].split("\n## ")[0]
+    assert "`apt_multi` on halfcheetah/reward/T1" in section
+    assert "The helpful one (higher single-source AUC): `b.pt`" in section
+    better = next(line for line in section.splitlines() if "better single source (`apt_b`)" in line)
+    sac = next(line for line in section.splitlines() if "SAC (`sac`)" in line)
+    assert better.endswith("| better |") and sac.endswith("| better |")
+    assert "beta0 (a.pt) 0.133, beta1 (b.pt) 2: they favour the helpful source" in section
+    assert (tmp_path / "source_weights.png").stat().st_size > 1000

@@ -20,25 +20,43 @@ def _column(rows: Rows, key: str) -> tuple[list[float], list[float]]:
     return [p[0] for p in points], [p[1] for p in points]
 
 
+def source_count(rows: Rows) -> int:
+    """How many sources a run's rows hold (`source<i>_eval_return`; 1 for `source_eval_return`
+    alone, 0 for none)."""
+    keys = set().union(*(r.keys() for r in rows)) if rows else set()
+    several = sum(1 for key in keys if key.startswith("source") and key.endswith("_eval_return"))
+    several -= "source_eval_return" in keys
+    return several or int("source_eval_return" in keys)
+
+
+def _sources(rows: Rows) -> list[tuple[str, str, str]]:
+    """(return column, beta column, label) of each source of the rows."""
+    count = source_count(rows)
+    if count <= 1:
+        return [("source_eval_return", "beta", "source actor")] if count else []
+    return [(f"source{i}_eval_return", f"beta{i}", f"source {i}") for i in range(count)]
+
+
 def plot_run(rows: Rows, path: str | Path, title: str, baseline: Rows | None = None) -> Path:
     """Eval return over frames (APT-RL: the deployed policy's, beside its target and source
-    actors'; the baseline's when given) and, for APT-RL, beta_t in a second panel."""
+    actors', every source with several; the baseline's when given) and, for APT-RL, beta_t
+    (each source's beta_i) in a second panel."""
     has_beta = any("beta" in r for r in rows)
     fig, axes = plt.subplots(1, 2 if has_beta else 1, figsize=(11 if has_beta else 6, 3.6))
     ax = axes[0] if has_beta else axes
+    sources = _sources(rows)
     both = any("target_eval_return" in r for r in rows)
-    if both:  # the two actors in colour, the deployed one traced over them in black
+    if both:  # the actors in colour, the deployed one traced over them in black
         ax.plot(
             *_column(rows, "target_eval_return"), marker=".", lw=3, alpha=0.6, label="target actor"
         )
-        ax.plot(
-            *_column(rows, "source_eval_return"), marker=".", lw=3, alpha=0.6, label="source actor"
-        )
+        for key, _, label in sources:
+            ax.plot(*_column(rows, key), marker=".", lw=3, alpha=0.6, label=label)
         ax.plot(*_column(rows, "eval_return"), color="k", ls=":", lw=1.5, label="deployed policy")
     else:
         ax.plot(*_column(rows, "eval_return"), marker=".", label="eval return")
-        if any("source_eval_return" in r for r in rows):
-            ax.plot(*_column(rows, "source_eval_return"), marker=".", label="source actor")
+        for key, _, label in sources:
+            ax.plot(*_column(rows, key), marker=".", label=label)
     if baseline:
         ax.plot(*_column(baseline, "eval_return"), marker=".", ls="--", label="scratch SAC")
     ax.set_xlabel("frames")
@@ -46,7 +64,12 @@ def plot_run(rows: Rows, path: str | Path, title: str, baseline: Rows | None = N
     ax.legend()
     ax.set_title(title)
     if has_beta:
-        axes[1].plot(*_column(rows, "beta"), marker=".", color="tab:purple")
+        if len(sources) > 1:
+            for _, key, label in sources:
+                axes[1].plot(*_column(rows, key), marker=".", label=label)
+            axes[1].legend()
+        else:
+            axes[1].plot(*_column(rows, "beta"), marker=".", color="tab:purple")
         axes[1].set_xlabel("frames")
         axes[1].set_ylabel("beta_t (mean since the last eval)")
     fig.tight_layout()

@@ -14,6 +14,7 @@ import yaml
 from aptrl_torchrl.analysis.authors_logs import authors_log_section
 from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
+from aptrl_torchrl.analysis.multi_source import multi_source_section, source_weights_figure
 from aptrl_torchrl.analysis.report_figures import (
     curves_figure,
     profile_figure,
@@ -413,6 +414,9 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
             ),
         ),
     ]
+    figures.append(
+        ("source_weights.png", source_weights_figure(results, folder / "source_weights.png"))
+    )
     extras = [t for t in results.tasks if set(results.algorithms(t)) - set(MAIN)]
     if extras:
         figures.append(
@@ -433,6 +437,7 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     for task in results.tasks:
         lines += [f"### {task}", "", *task_table(results, task), ""]
     lines += transfer_section(results)
+    lines += multi_source_section(results)
     lines += authors_log_section(results)
     lines += aggregate_section(results, folder)
     if similarity is not None:

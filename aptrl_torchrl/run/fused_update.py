@@ -71,6 +71,19 @@ def _split_draws(sample: Sequence[Tensor], k: int) -> tuple[Draws, Draws]:
     return pi, mu
 
 
+def _sources_alike(loss: APTLoss) -> bool:
+    """All of `loss`'s sources (and their own critics) have source 0's widths."""
+    kinds = ("actor", "qvalue") if loss.own_source_critic else ("actor",)
+    for kind in kinds:
+        shapes = [
+            [t.shape for t in loss.source_params(i, kind).values(True, True)]
+            for i in range(loss.num_sources)
+        ]
+        if any(shape != shapes[0] for shape in shapes):
+            return False
+    return True
+
+
 def _run_major(x: Tensor) -> Tensor:
     """[S, K, ...] (sources axis first) -> [K * S, ...], run by run (the sources' ensembles'
     member order)."""
@@ -314,6 +327,8 @@ class FusedUpdate(nn.Module):
                 raise ValueError(f"All runs of one ensemble need the same {name}, got {values}.")
         for loss in losses:
             problems = []
+            if isinstance(loss, APTLoss) and not _sources_alike(loss):
+                problems.append("sources of equal widths (one ensemble holds them all)")
             if loss.num_qvalue_nets != 2:
                 problems.append("a twin critic (num_qvalue_nets=2)")
             if loss.reduction != "mean":

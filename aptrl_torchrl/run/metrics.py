@@ -108,11 +108,17 @@ def summarize(
     }
     if "target_eval_return" in last:  # APT-RL: the target actor, and what was deployed
         summary["target_eval_return_end"] = last["target_eval_return"]
-        summary["deployed_end"] = "source" if last.get("deployed_source") else "target"
-    if "source_eval_return" in last:  # erosion of APT-RL's source shows here
-        summary["source_eval_return_start"] = first["source_eval_return"]
-        summary["source_eval_return_end"] = last["source_eval_return"]
-        summary["source_eval_return_min"] = min(r["source_eval_return"] for r in rows)
+        deployed = "target"
+        if last.get("deployed_source"):
+            index = int(last.get("deployed_source_index", 0))
+            deployed = "source" if index == 0 else f"source{index}"
+        summary["deployed_end"] = deployed
+    sources = [key for key in last if key.startswith("source") and key.endswith("_eval_return")]
+    for key in sources:  # erosion of APT-RL's sources shows here (several: the leading one's
+        name = key.removesuffix("_eval_return")  # `source_eval_return`, and each source's)
+        summary[f"{name}_eval_return_start"] = first[key]
+        summary[f"{name}_eval_return_end"] = last[key]
+        summary[f"{name}_eval_return_min"] = min(r[key] for r in rows)
     for key in tracked:
         values = [r[key] for r in rows if key in r and math.isfinite(r[key])]
         if values:
