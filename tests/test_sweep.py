@@ -41,11 +41,32 @@ def test_grid_expands_into_fused_and_per_seed_jobs():
     assert (
         sac.seeds == (0, 1, 2) and str(sac.folder) == "grid/halfcheetah/damping/T1/sac/seeds0_1_2"
     )
-    assert "seeds=[0,1,2]" in sac.arguments() and "collector.total_frames=300" in sac.arguments()
-    assert ppo.seeds == (0,) and "seed=0" in ppo.arguments()
-    assert ppo.arguments()[-1] == "eval.interval=200"  # the algorithm's value replaces the common
-    assert "eval.interval=100" not in ppo.arguments()
     assert zeroshot.seeds == (0,)
+
+
+def test_the_trainers_command_lines_of_a_job():
+    """`HydraCommands`: a fused job's seeds, the budget and the merged overrides; resuming
+    keeps the run folder and raises the budget only."""
+    from script_support.sweep_commands import HydraCommands, script_arguments
+
+    jobs = Experiment.from_dict(GRID).jobs()
+    sac, ppo = jobs[0], jobs[1]
+    arguments = script_arguments(sac)
+    assert arguments[:2] == ["trainers/sac.py", "task=halfcheetah/damping/T1"]
+    assert "seeds=[0,1,2]" in arguments and "collector.total_frames=300" in arguments
+    assert "seed=0" in script_arguments(ppo)
+    assert script_arguments(ppo)[-1] == "eval.interval=200"  # the algorithm's replaces the common
+    assert "eval.interval=100" not in script_arguments(ppo)
+    commands = HydraCommands("python")
+    folder = Path("runs/x")
+    assert commands.start(sac, folder) == ["python", *arguments, "hydra.run.dir=runs/x"]
+    assert commands.resume(sac, folder) == [
+        "python",
+        "trainers/sac.py",
+        "resume=runs/x",
+        "collector.total_frames=300",
+        "hydra.run.dir=runs/x/.launch",
+    ]
 
 
 def test_only_pending_seeds_make_jobs():

@@ -18,7 +18,9 @@ from pathlib import Path
 
 import hydra
 from omegaconf import DictConfig, OmegaConf
+from script_support import sweep_commands
 from script_support.cli import exit_on_help, script
+from script_support.sweep_commands import HydraCommands
 from script_support.typed_settings import ConfigError
 from tqdm import tqdm
 
@@ -116,19 +118,23 @@ def main(cfg: DictConfig) -> None:
         f"{experiment.name}: {len(experiment.cells)} cells, {done} runs done, "
         f"{len(jobs)} jobs to run ({sum(len(j.seeds) for j in jobs)} runs and similarity tables)."
     )
+    commands = HydraCommands(sys.executable)
     if cfg.dry_run:
         for job in jobs:
-            print(f"  {job.name}: python {' '.join(job.arguments())}")
+            print(f"  {job.name}: python {commands.describe(job)}")
         return
     if not jobs:
         return
     run_job = functools.partial(
-        execute, runs_root=str(runs_root), repo=str(REPO), python=sys.executable
+        execute, runs_root=str(runs_root), repo=str(REPO), commands=commands
     )
     if cfg.launcher == "local":
         workers = cfg.workers or max(1, (os.cpu_count() or 1) // threads)
         outcomes = run_local(jobs, run_job, int(workers))
     else:
+        from ray import cloudpickle  # Ray's workers get the command builder's code with the job
+
+        cloudpickle.register_pickle_by_value(sweep_commands)
         outcomes = run_ray(jobs, run_job, cfg.ray.address, cfg.ray.num_cpus, threads)
     # Ctrl-C reaches the jobs through the terminal; a SIGTERM to this process is passed on
     signal.signal(signal.SIGINT, lambda *_: request_stop())

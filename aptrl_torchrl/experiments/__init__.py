@@ -9,6 +9,7 @@ from aptrl_torchrl.experiments.grid import (
     merge_overrides,
 )
 from aptrl_torchrl.experiments.jobs import (
+    JobCommands,
     JobOutcome,
     execute,
     pending_seeds,
@@ -22,6 +23,7 @@ __all__ = [
     "Algorithm",
     "Experiment",
     "Job",
+    "JobCommands",
     "JobOutcome",
     "execute",
     "SimilarityJob",

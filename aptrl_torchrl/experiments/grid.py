@@ -95,22 +95,6 @@ class Job:
     def name(self) -> str:
         return f"{self.task} {self.algorithm.name} seeds={list(self.seeds)}"
 
-    def arguments(self) -> list[str]:
-        """The script's overrides, without the run folder or `resume`."""
-        seeds = (
-            [f"seed={self.seeds[0]}"]
-            if len(self.seeds) == 1
-            else ["seeds=[" + ",".join(map(str, self.seeds)) + "]"]
-        )
-        return [
-            f"trainers/{self.algorithm.script}.py",
-            f"task={self.task}",
-            *seeds,
-            *merge_overrides(
-                [f"collector.total_frames={self.frames}"], self.overrides, self.algorithm.overrides
-            ),
-        ]
-
 
 @dataclass(frozen=True)
 class SimilarityJob:
@@ -139,14 +123,6 @@ class SimilarityJob:
     @property
     def result(self) -> Path:
         return Path(self.experiment, "similarity", f"{self.family}_seed{self.seed}.csv")
-
-    def arguments(self) -> list[str]:
-        return [
-            "trainers/similarity.py",
-            f"family={self.family}",
-            f"seed={self.seed}",
-            *self.overrides,
-        ]
 
 
 @dataclass(frozen=True)

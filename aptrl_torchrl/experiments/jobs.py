@@ -20,6 +20,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Protocol
 
 import yaml
 
@@ -70,23 +71,30 @@ def pending_seeds(experiment: Experiment, results_root: Path) -> dict[tuple[str,
     return pending
 
 
-def job_command(job: Job, runs_root: Path, python: str) -> tuple[str, list[str]]:
+class JobCommands(Protocol):
+    """How a job becomes a command line (the scripts' own keys are the caller's, e.g.
+    `trainers/script_support/sweep_commands.HydraCommands`)."""
+
+    def start(self, job: Job, folder: Path) -> list[str]:
+        """Train `job` from scratch into `folder`."""
+
+    def resume(self, job: Job, folder: Path) -> list[str]:
+        """Continue `job` from `folder`'s resume file, to `job.frames`."""
+
+    def similarity(self, job: SimilarityJob, table: Path) -> list[str]:
+        """Measure `job`'s similarity table into `table`."""
+
+
+def job_command(job: Job, runs_root: Path, commands: JobCommands) -> tuple[str, list[str]]:
     """The job's state and command line, from its run folder under `runs_root`."""
     folder = runs_root / job.folder
     if all(run_complete(runs_root / job.run_folder(s), job.frames) for s in job.seeds):
         return "collected", []
-    script = job.arguments()[0]
     if (folder / "resume.pt").is_file():
-        return "resumed", [
-            python,
-            script,
-            f"resume={folder}",
-            f"collector.total_frames={job.frames}",
-            f"hydra.run.dir={folder / '.launch'}",
-        ]
+        return "resumed", commands.resume(job, folder)
     if folder.exists():
         shutil.rmtree(folder)
-    return "started", [python, *job.arguments(), f"hydra.run.dir={folder}"]
+    return "started", commands.start(job, folder)
 
 
 def pending_similarity(experiment: Experiment, results_root: Path) -> list[SimilarityJob]:
@@ -129,25 +137,29 @@ def _call(command: list[str], log_path: Path, repo: str) -> tuple[int, str]:
     return returncode, "".join(log_path.read_text().splitlines(keepends=True)[-20:])
 
 
-def execute_similarity(job: SimilarityJob, runs_root: str, repo: str, python: str) -> JobOutcome:
+def execute_similarity(
+    job: SimilarityJob, runs_root: str, repo: str, commands: JobCommands
+) -> JobOutcome:
     table = Path(runs_root, job.result)
     start = time.monotonic()
-    command = [python, *job.arguments(), f"csv={table}", f"plot={table.with_suffix('.png')}"]
+    command = commands.similarity(job, table)
     returncode, log = _call(command, table.with_suffix(".log"), repo)
     files = {str(job.result): table.read_bytes()} if returncode == 0 and table.is_file() else {}
     wall = time.monotonic() - start
     return JobOutcome(job, "started", returncode, wall, socket.gethostname(), files, log)
 
 
-def execute(job: Job | SimilarityJob, runs_root: str, repo: str, python: str) -> JobOutcome:
+def execute(
+    job: Job | SimilarityJob, runs_root: str, repo: str, commands: JobCommands
+) -> JobOutcome:
     """Bring `job` to completion (or as far as it gets) and return its outcome and files;
     after a stop request, return at once (state `skipped`)."""
     if STOP.is_set():
         return JobOutcome(job, "skipped", 0, 0.0, socket.gethostname())
     if isinstance(job, SimilarityJob):
-        return execute_similarity(job, runs_root, repo, python)
+        return execute_similarity(job, runs_root, repo, commands)
     folder = Path(runs_root, job.folder)
-    state, command = job_command(job, Path(runs_root), python)
+    state, command = job_command(job, Path(runs_root), commands)
     start, returncode, log = time.monotonic(), 0, ""
     if command:
         returncode, log = _call(command, folder.parent / f"{folder.name}.log", repo)
