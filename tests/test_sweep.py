@@ -38,6 +38,7 @@ def test_grid_expands_into_fused_and_per_seed_jobs():
     jobs = Experiment.from_dict(GRID).jobs()
     assert len(jobs) == 2 * (1 + 3 + 1)
     sac, ppo, zeroshot = jobs[0], jobs[1], jobs[4]
+    assert ppo.seeds == (0,)  # per seed: not fused
     assert (
         sac.seeds == (0, 1, 2) and str(sac.folder) == "grid/halfcheetah/damping/T1/sac/seeds0_1_2"
     )
