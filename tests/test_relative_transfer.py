@@ -108,6 +108,7 @@ def test_apt_loss_in_a_plain_torchrl_trainer_with_live_tau(tmp_path):
     assert scratch.frames == trainer.collected_frames == 250
     assert scratch.updates == trainer._optim_count == 150 + 50  # scratch starts at its warm-up
     main_rows = evaluation.table.rows()
+    assert evaluation.updates == trainer._optim_count  # the hook's own count of steps
     tau_rows = MetricsTable(tmp_path / "tau.csv").rows()
     assert [r["frames"] for r in tau_rows] == [r["frames"] for r in main_rows]
     assert tau_rows[-1]["tau_return"] == pytest.approx(

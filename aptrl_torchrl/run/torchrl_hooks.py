@@ -46,18 +46,23 @@ class ReplayBufferHook(ReplayBufferTrainer):
 
 
 class EvaluationHook(TrainerHookBase):
-    """Evaluates with `evaluator` at frame 0 and every `interval` frames of the Trainer."""
+    """Evaluates with `evaluator` at frame 0 and every `interval` frames of the Trainer; counts
+    the Trainer's optimisation steps itself (a ``post_optim`` op) for the rows' `updates`."""
 
     def __init__(self, evaluator: Evaluator, interval: int) -> None:
         self.evaluator, self.interval = evaluator, interval
         self.next_eval = 0
+        self.updates = 0
+
+    def count_update(self) -> None:
+        self.updates += 1
 
     @property
     def table(self) -> MetricsTable:
         return self.evaluator.table
 
     def evaluate(self, trainer: Trainer) -> dict[str, float]:
-        row = self.evaluator.evaluate(trainer.collected_frames, trainer._optim_count)
+        row = self.evaluator.evaluate(trainer.collected_frames, self.updates)
         self.next_eval = (trainer.collected_frames // self.interval + 1) * self.interval
         if trainer.logger is not None:
             for key, value in row.items():
@@ -70,14 +75,16 @@ class EvaluationHook(TrainerHookBase):
             self.evaluate(self.trainer)
 
     def state_dict(self) -> dict[str, Any]:
-        return {"next_eval": self.next_eval}
+        return {"next_eval": self.next_eval, "updates": self.updates}
 
     def load_state_dict(self, state_dict: dict[str, Any]) -> None:
         self.next_eval = state_dict["next_eval"]
+        self.updates = state_dict.get("updates", 0)
 
     def register(self, trainer: Trainer, name: str = "evaluation") -> None:
         self.trainer = trainer
         trainer.register_op("setup", lambda: self.evaluate(trainer))
+        trainer.register_op("post_optim", self.count_update)
         trainer.register_op("post_steps_log", self)
         trainer.register_module(name, self)
 
