@@ -6,6 +6,8 @@ import re
 import warnings
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -43,3 +45,20 @@ def test_readme_driver_example_runs(tmp_path, monkeypatch):
     exec(compile(setup + code, "README.md", "exec"), namespace)
     assert [r.summary["frames"] for r in namespace["results"]] == [150] * 4
     assert (tmp_path / "runs" / "sac" / "s3" / "summary.json").is_file()
+
+
+def test_readme_several_sources_snippet_runs(monkeypatch, capsys):
+    """The "Several sources" example, after the custom loop's setup and a short collection."""
+    text = (ROOT / "README.md").read_text()
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "APTLoss(" in b]
+    loop, several = blocks[0], next(b for b in blocks if "sources = [" in b)
+    loop = loop.replace("total_frames=20_000", "total_frames=100")
+    loop = loop.replace("init_random_frames=5_000", "init_random_frames=100")
+    loop = loop.replace("total_frames=1_000", "total_frames=100")
+    monkeypatch.chdir(ROOT)
+    namespace: dict = {}
+    exec(compile(loop + several, "README.md", "exec"), namespace)
+    out = namespace["out"]
+    assert namespace["loss"].num_sources == 2
+    assert {"beta0", "beta1", "cross_entropy1"} <= set(out.keys())
+    assert float(out["beta"]) == pytest.approx(float(out["beta0"] + out["beta1"]), rel=1e-5)
