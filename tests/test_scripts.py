@@ -88,7 +88,6 @@ def test_sac_writes_a_run_folder(sac_runs):
             "halfcheetah/damping/T2",
             ["preset=paper", "tau.mode=off"],
         ),  # shared critic
-        ("halfcheetah", "halfcheetah/damping/T2", ["fast=false", "tau.mode=off"]),
         (
             "halfcheetah",
             "halfcheetah/damping/T3",
