@@ -293,6 +293,31 @@ def test_the_actor_worth_more_acts_from_the_start_of_an_episode(tmp_path, fast):
     assert run.acted == {"frames": 4, "source": 2}
 
 
+@pytest.mark.parametrize("fast", [True, False])
+def test_of_several_sources_the_one_of_largest_beta_acts_if_worth_more(tmp_path, fast):
+    """Two sources (constant actions 0.5 and -0.5): the source of the larger beta_i acts when
+    its A_S - A_T > 0, even where the other's worth is larger (its beta capped by its guard)."""
+    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((0.5, -0.5))]
+    env = make_env(TASK, seed=0)
+    torch.manual_seed(0)
+    loss, actor = build_apt_loss(env, sources, SAC)
+    run_settings = replace(settings(0, total_frames=150, behaviour="worth"), deploy="worth")
+    run = Run(run_settings, tmp_path / "run", loss, actor, env=env, source_actor=loss.source_actors)
+    updater = make_updater([run], fast)
+    run.frames = 1000  # after the warm-up
+    state = run.env.reset().unsqueeze(0)
+    state["is_init"] = torch.ones_like(state["done"])
+
+    def action(worths, betas) -> torch.Tensor:
+        run.source_worths, run.source_betas = worths, betas
+        return updater.act(state.clone())["action"]
+
+    assert (action([3.0, 1.0], [0.0, 2.0]) + 0.5).abs().max() < 0.05  # source 1 acts
+    assert (action([1.0, 3.0], [2.0, 0.5]) - 0.5).abs().max() < 0.05  # source 0 acts
+    target = action([3.0, -1.0], [0.0, 2.0])  # source 1's worth is below the target actor's
+    assert (target + 0.5).abs().max() > 0.05 and run.acting_name == "target"
+
+
 def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
     """`deploy="worth"`: eval_return and the checkpoint are the source's while A_S - A_T > 0
     (and before any update), the target actor's otherwise; both returns are logged."""

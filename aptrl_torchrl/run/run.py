@@ -155,6 +155,9 @@ class Run:
         # each source's A_S - A_T of the last update round (None before any): who acts, what
         # is deployed; `source_worth` is the largest, of source `acting_index` when it acts
         self.source_worths: list[float] | None = None
+        # several sources: each one's beta_i of the last update round (None before any), which
+        # chooses the source that may act
+        self.source_betas: list[float] | None = None
         self.acting_source = False
         self.acting_index = 0
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
@@ -226,10 +229,11 @@ class Run:
         if "advantage_source" in losses.keys():
             target = float(losses["advantage_target"])
             if "advantage_source0" in losses.keys():  # several sources
+                sources = range(self.loss.num_sources)
                 self.source_worths = [
-                    float(losses[f"advantage_source{i}"]) - target
-                    for i in range(self.loss.num_sources)
+                    float(losses[f"advantage_source{i}"]) - target for i in sources
                 ]
+                self.source_betas = [float(losses[f"beta{i}"]) for i in sources]
             else:
                 self.source_worths = [float(losses["advantage_source"]) - target]
         self.losses.add(losses)
@@ -274,12 +278,24 @@ class Run:
         """The ledger's name of the actor that acts now (`EpisodeLedger`)."""
         return source_actor_name(self.acting_index) if self.acting_source else "target"
 
+    def _acting_candidate(self) -> int:
+        """The source that may act: with several sources the one of the largest beta_i (its
+        critic's worth capped by its measured reward rate, `return_guard`), so that a source
+        whose own critic still rates it by its source task does not take the training frames
+        from a helpful one; with one source, that source."""
+        betas = self.source_betas
+        if betas is None or len(betas) < 2:
+            return self._worthiest_source()
+        return max(range(len(betas)), key=betas.__getitem__)
+
     def choose_behaviour(self) -> None:
-        """At an episode's start (`collector.behaviour="worth"`): the source worth most acts if
-        it is worth more than the target actor, by the last update round's A_S - A_T."""
+        """At an episode's start (`collector.behaviour="worth"`): the candidate source
+        (`_acting_candidate`) acts if it is worth more than the target actor, by the last
+        update round's A_S - A_T."""
         if self.settings.collect.behaviour == "worth":
-            self.acting_index = self._worthiest_source()
-            self.acting_source = self.source_worth is not None and self.source_worth > 0
+            self.acting_index = self._acting_candidate()
+            worths = self.source_worths
+            self.acting_source = worths is not None and worths[self.acting_index] > 0
 
     def count_acting(self) -> None:
         """One frame after the warm-up, by the source or the target actor."""
@@ -419,6 +435,7 @@ class Run:
             "loss_means": {"eval": self.losses.state_dict(), "log": self._logged.state_dict()},
             "actor_choice": {
                 "source_worths": self.source_worths,
+                "source_betas": self.source_betas,
                 "acting_source": self.acting_source,
                 "acting_index": self.acting_index,
                 "acted": dict(self.acted),
@@ -456,6 +473,7 @@ class Run:
                 worths = [choice["source_worth"]]
             self.source_worths, self.acting_source = worths, choice["acting_source"]
             self.acting_index = choice.get("acting_index", 0)
+            self.source_betas = choice.get("source_betas")
             self.acted = dict(choice["acted"])
             self.ledger.load_state_dict(choice["ledger"])
             self.target_from_source = choice.get("target_from_source")
