@@ -152,8 +152,8 @@ class Run:
         # the target actor was copied from the source at the first update (`init_target`):
         # None before that update, and for `init_target="scratch"`
         self.target_from_source: bool | None = None
-        # each source's A_S - A_T of the last update round (None before any): who acts, what
-        # is deployed; `source_worth` is the largest, of source `acting_index` when it acts
+        # each source's A_S - A_T of the last update round (None before any): whether the
+        # candidate source (`_acting_candidate`) acts, or is deployed (`deploy="worth"`)
         self.source_worths: list[float] | None = None
         # several sources: each one's beta_i of the last update round (None before any), which
         # chooses the source that may act
@@ -246,22 +246,12 @@ class Run:
             )
 
     @property
-    def source_worth(self) -> float | None:
-        """The largest A_S - A_T over the sources, of the last update round (None before)."""
-        return None if self.source_worths is None else max(self.source_worths)
-
-    def _worthiest_source(self) -> int:
-        """The source with the largest A_S - A_T (source 0 before any update)."""
-        worths = self.source_worths or [0.0]
-        return max(range(len(worths)), key=worths.__getitem__)
-
-    @property
     def deployed_source_index(self) -> int:
         """The source that is, or would be, deployed: by measured returns (`deploy="returns"`:
-        `EpisodeLedger.best_source`), else by worth."""
+        `EpisodeLedger.best_source`), else the one that may act (`_acting_candidate`)."""
         if self.settings.deploy == "returns":
             return self.ledger.best_source()
-        return self._worthiest_source()
+        return self._acting_candidate()
 
     @property
     def deploys_source(self) -> bool:
@@ -270,7 +260,8 @@ class Run:
         if deploy == "returns":
             return self.ledger.source_earns_more(self.deployed_source_index)
         if deploy == "worth":
-            return self.source_worth is None or self.source_worth > 0
+            worths = self.source_worths
+            return worths is None or worths[self.deployed_source_index] > 0
         return False
 
     @property
@@ -284,8 +275,8 @@ class Run:
         whose own critic still rates it by its source task does not take the training frames
         from a helpful one; with one source, that source."""
         betas = self.source_betas
-        if betas is None or len(betas) < 2:
-            return self._worthiest_source()
+        if betas is None:  # before any update, or one source
+            return 0
         return max(range(len(betas)), key=betas.__getitem__)
 
     def choose_behaviour(self) -> None:
