@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -289,3 +290,7 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     assert better.endswith("| better |") and sac.endswith("| better |")
     assert "beta0 (a.pt) 0.133, beta1 (b.pt) 2: they favour the helpful source" in section
     assert (tmp_path / "source_weights.png").stat().st_size > 1000
+    shutil.rmtree(tmp_path / task / "apt_b")  # until b's own cell has run, no verdict on it
+    section = write_report(tmp_path).read_text().split("## Several sources")[1]
+    assert "Single-source cells ran for `a.pt` only." in section
+    assert "| a.pt alone (`apt_a`) |" in section and "not yet known to help" in section

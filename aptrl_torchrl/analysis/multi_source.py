@@ -69,25 +69,32 @@ def early_weights(results: ExperimentResults, task: str, algorithm: str, sources
 
 def multi_source_section(results: ExperimentResults) -> list[str]:
     """The report's lines on every multi-source cell: AUC against the better single source
-    (the one of higher mean AUC on that target) and SAC, and the early weights."""
+    (the one of higher mean AUC on that target; against each that ran, until every source's
+    has) and SAC, and the early weights."""
     lines: list[str] = []
     for task in results.tasks:
         for algorithm in multi_source_algorithms(results, task):
             sources = cell_sources(results, task, algorithm)
             singles = single_source_cells(results, task, sources)
             aucs = {s: float(results.scores("auc", a, [task]).mean()) for s, a in singles.items()}
-            helpful = max(aucs, key=aucs.get) if aucs else None
+            complete = len(singles) == len(sources)  # the helpful one is known
+            helpful = max(aucs, key=aucs.get) if complete else None
             weights = early_weights(results, task, algorithm, len(sources))
+            bases = (
+                [("better single source", singles[helpful])]
+                if complete
+                else [(f"{source} alone", cell) for source, cell in singles.items()]
+            )
             rows = []
-            for name, base in [("better single source", singles.get(helpful)), ("SAC", "sac")]:
-                estimate = None if base is None else difference(results, task, algorithm, base)
+            for name, base in [*bases, ("SAC", "sac")]:
+                estimate = difference(results, task, algorithm, base)
                 if estimate is not None:
                     label = f"{name} (`{base}`)"
                     rows.append(f"| {label} | {estimate.format()} | {outcome(estimate)} |")
             favoured = int(np.nanargmax(weights)) if not np.isnan(weights).all() else None
             pairs = enumerate(zip(sources, weights, strict=True))
             weights_text = ", ".join(f"beta{i} ({s}) {w:.3g}" for i, (s, w) in pairs)
-            verdict = "no single-source cell to compare"
+            verdict = "a source not yet known to help (not every single-source cell ran)"
             if helpful is not None and favoured is not None:
                 right = sources[favoured] == helpful
                 verdict = "the helpful source" if right else "**not** the helpful source"
@@ -95,7 +102,13 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                 f"### `{algorithm}` on {task}",
                 "",
                 f"Sources: {', '.join(f'{i}: `{s}`' for i, s in enumerate(sources))}. "
-                f"The helpful one (higher single-source AUC): `{helpful}`.",
+                + (
+                    f"The helpful one (higher single-source AUC): `{helpful}`."
+                    if complete
+                    else "Single-source cells ran for "
+                    + (", ".join(f"`{s}`" for s in singles) or "none")
+                    + " only."
+                ),
                 "",
                 "| `" + algorithm + "` minus | AUC difference, 95% CI | outcome |",
                 "|---|---|---|",
