@@ -17,7 +17,7 @@ import yaml
 from ..checkpoint import resolve_source
 from .claims import difference, outcome
 from .experiment_results import ExperimentResults
-from .report_figures import _band, _grid, _save, color
+from .report_figures import _band, _grid, _save, plt
 from .statistics import curve_bands
 
 EARLY_FRAMES = 5000  # "the weights favour the helpful source within the first 5k frames"
@@ -141,8 +141,10 @@ def source_weights_figure(results: ExperimentResults, path: Path) -> Path | None
                     mean, low, high = curve_bands({"x": values[:, None, :]})["x"]
                 else:
                     mean, low, high = values[0], None, None
-                label = f"{algorithm}: {Path(source).stem}"
-                _band(ax, frames, mean, low, high, label, color(label, index))
+                label = f"beta{i}: {Path(source).stem}"
+                if len(multi_source_algorithms(results, task)) > 1:
+                    label = f"{algorithm} {label}"
+                _band(ax, frames, mean, low, high, label, plt.get_cmap("tab10")(index % 10))
                 index += 1
         ax.set_title(task, fontsize=9)
         ax.set_xlabel("frames")

@@ -14,7 +14,11 @@ import yaml
 from aptrl_torchrl.analysis.authors_logs import authors_log_section
 from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
-from aptrl_torchrl.analysis.multi_source import multi_source_section, source_weights_figure
+from aptrl_torchrl.analysis.multi_source import (
+    multi_source_algorithms,
+    multi_source_section,
+    source_weights_figure,
+)
 from aptrl_torchrl.analysis.report_figures import (
     curves_figure,
     profile_figure,
@@ -355,13 +359,16 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     apt_variants = [*APT_VARIANTS, *(a for a in results.algorithms() if a.startswith("apt_"))]
     apt_variants = list(dict.fromkeys(apt_variants))
     band = "band: 95% stratified bootstrap CI of the mean over seeds"
+    several = list(  # multi-source cells, drawn beside the main ones
+        dict.fromkeys(a for t in results.tasks for a in multi_source_algorithms(results, t))
+    )
     figures = [
         (
             "learning_curves.png",
             curves_figure(
                 results,
                 main,
-                MAIN,
+                [*MAIN, *several],
                 folder / "learning_curves.png",
                 title=f"deterministic eval return, mean over seeds ({band})",
             ),
