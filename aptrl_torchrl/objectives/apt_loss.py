@@ -117,10 +117,9 @@ class _Draw:
     centre: Tensor
     half_range: Tensor
 
-    def draws(self, source: bool = False) -> Draws:
-        """As `composition.Draws`; a `source`'s with the sources axis (one source) first."""
-        tensors = (self.action, self.log_prob, self.loc, self.scale)
-        return Draws(*(t[None] for t in tensors) if source else tensors)
+    def draws(self) -> Draws:
+        """As `composition.Draws` (the sources' stack: `_stack_draws`)."""
+        return Draws(self.action, self.log_prob, self.loc, self.scale)
 
 
 class APTLoss(SACLoss):
@@ -409,7 +408,7 @@ class APTLoss(SACLoss):
         self,
         tensordict,
         a_pi: Tensor,
-        mus: list[_Draw],
+        a_mus: list[Tensor] | Tensor,
         differentiate_mu: bool = False,
         params=None,
         differentiate_pi: bool = True,
@@ -420,7 +419,7 @@ class APTLoss(SACLoss):
         if params is None:
             params = self._cached_detached_qvalue_params
         actions = [a_pi if differentiate_pi else a_pi.detach()]
-        actions += [mu.action if differentiate_mu else mu.action.detach() for mu in mus]
+        actions += [a_mu if differentiate_mu else a_mu.detach() for a_mu in a_mus]
         both = self._min_q(
             tensordict.expand(len(actions), *tensordict.shape),
             torch.stack(actions),
@@ -463,7 +462,7 @@ class APTLoss(SACLoss):
         mus = self._sample_sources(tensordict, self.sync_source)
         # J1(psi) on the shared critic differentiates Q(s, a_mu) in a_mu
         shared = self.sync_source and not self.own_source_critic
-        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mus, shared)
+        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, [mu.action for mu in mus], shared)
         out = {
             "loss_actor": F.sac_actor_loss(pi.log_prob, q_pi, self._alpha).mean(),
             "loss_qvalue": loss_qvalue,
@@ -517,16 +516,19 @@ class APTLoss(SACLoss):
         (detached) and the target critic's Q at both (`composition.Redraw`)."""
         pi = self._sample(self.actor_network, self.actor_network_params, tensordict)
         mus = self._sample_sources(tensordict, grad=False)
-        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, mus)
+        q_pi, q_mu = self._actor_side_q(tensordict, pi.action, [mu.action for mu in mus])
         return pi.draws(), _stack_draws(mus), q_pi, q_mu
 
     def _target_values(self, tensordict, a_pi: Tensor, a_mu: Tensor) -> tuple[Tensor, Tensor]:
         """The target critic's min Q at a_pi and at the sources' a_mu [S, ...]
         (`composition.TargetValues`, the ``"authors"`` advantage)."""
         target = self.target_qvalue_network_params
-        mus = [_Draw(a, *(None,) * 5) for a in a_mu.unbind(0)]
         return self._actor_side_q(
-            tensordict, a_pi, mus, params=target, differentiate_pi=self.transfer.beta_grad
+            tensordict,
+            a_pi,
+            a_mu.unbind(0),
+            params=target,
+            differentiate_pi=self.transfer.beta_grad,
         )
 
 
