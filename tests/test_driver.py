@@ -294,6 +294,39 @@ def test_the_actor_worth_more_acts_from_the_start_of_an_episode(tmp_path, fast):
 
 
 @pytest.mark.parametrize("fast", [True, False])
+def test_each_sources_warm_up_block_starts_from_a_reset(tmp_path, fast):
+    """Two sources (constant actions 0.5, -0.5), `source_frames=100`: frames 0-49 are source
+    0's, 50-99 source 1's, and the episode is truncated (not terminated) after frame 49, so
+    that source 1 starts from a reset; a scratch SAC run in the same driver is not cut."""
+    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((0.5, -0.5))]
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, sources, SAC, sync_source=False)
+    run_settings = replace(
+        settings(0, total_frames=150, source_frames=100), optim=OptimSettings(utd=0)
+    )
+    run = Run(run_settings, tmp_path / "apt", loss, actor, env=env, source_actor=loss.source_actors)
+    sac_env = make_env(TASK, seed=1)
+    sac_loss, sac_actor = build_sac_loss(sac_env, SAC)
+    sac_settings = replace(run_settings, seed=1)
+    sac = Run(sac_settings, tmp_path / "sac", sac_loss, sac_actor, env=sac_env)
+    Driver([make_updater([run], fast), make_updater([sac], fast)], progress_bar=False).train()
+    frames = run.buffer.storage._storage[:150]
+    actions = frames["action"]
+    assert (actions[:50] - 0.5).abs().max() < 0.05  # source 0
+    assert (actions[50:100] + 0.5).abs().max() < 0.05  # source 1
+    truncated = frames["next", "truncated"].reshape(-1)
+    assert truncated.nonzero().reshape(-1).tolist() == [49]
+    assert not frames["next", "terminated"].any()
+    assert frames["is_init"].reshape(-1).nonzero().reshape(-1).tolist() == [0, 50]
+    assert frames["next", "episode_reward"][50] == frames["next", "reward"][50]
+    assert not torch.equal(frames["next", "observation"][49], frames["observation"][50])
+    assert not sac.buffer.storage._storage[:150]["next", "truncated"].any()
+    assert run.ledger.last_return("source") == pytest.approx(
+        frames["next", "reward"][:50].sum().item(), rel=1e-5
+    )
+
+
+@pytest.mark.parametrize("fast", [True, False])
 def test_of_several_sources_the_one_of_largest_beta_acts_if_worth_more(tmp_path, fast):
     """Two sources (constant actions 0.5 and -0.5): the source of the larger beta_i acts when
     its A_S - A_T > 0, even where the other's worth is larger (its beta capped by its guard)."""

@@ -195,15 +195,35 @@ class Driver:
         return tensordict
 
     def collect(self, frames: int) -> TensorDictBase:
-        """`frames` steps of every run's env: the transitions [N, frames]."""
+        """`frames` steps of every run's env: the transitions [N, frames]. Where an updater
+        ends its runs' episodes (`Updater.ends_episodes`), they are truncated and reset."""
         if self._state is None:
             self._state = self.env.reset()
         steps = []
         for _ in range(frames):
             self.safe_point()
             transition, self._state = self.env.step_and_maybe_reset(self._act(self._state))
+            ends = torch.cat(
+                [torch.full((rows.stop - rows.start,), u.ends_episodes()) for u, rows in self._rows]
+            )
+            if ends.any():
+                self._state = self._truncate(transition, self._state, ends)
             steps.append(transition)
         return torch.stack(steps, dim=1)
+
+    def _truncate(
+        self, transition: TensorDictBase, state: TensorDictBase, ends: torch.Tensor
+    ) -> TensorDictBase:
+        """End the episodes of the `ends` rows [N] at `transition` as a time limit does
+        (``truncated``: the next state is still bootstrapped) and reset them; the state to act
+        from next. Rows whose episode ended at this step anyway are left alone."""
+        mask = ends.view(-1, 1) & ~transition["next", "done"].view(-1, 1)
+        for key in ("truncated", "done"):
+            transition["next", key] = transition["next", key] | mask.view_as(
+                transition["next", key]
+            )
+            state[key] = state[key] | mask.view_as(state[key])
+        return self.env.maybe_reset(state)
 
     def step(self) -> None:
         """One collected batch per run, its updates, and the evaluations that are due."""

@@ -130,6 +130,9 @@ class REPAINTUpdater:
                     out.append(run.actor(td.to(run.device)).cpu())
         return torch.stack(out)
 
+    def ends_episodes(self) -> bool:
+        return False  # episodes end only where the env ends them
+
     def observe(self, batch: TensorDictBase) -> None:
         self._batch = batch.to(self.runs[0].device)
 

@@ -85,8 +85,9 @@ class OptimSettings:
 class CollectSettings:
     """Frames: the budget, one batch between two update rounds, the warm-up, and the frame of
     the first update (`learning_starts`; None: the end of the warm-up). APT-RL acts with its
-    source actor for the first `source_frames` frames of the warm-up, at random for the rest;
-    other learners act at random throughout it.
+    source actor for the first `source_frames` frames of the warm-up, at random for the rest
+    (several sources: one equal block each, source 0 first, each block from a reset); other
+    learners act at random throughout it.
 
     `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
     paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the

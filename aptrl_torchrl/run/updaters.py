@@ -48,6 +48,9 @@ class Updater(Protocol):
     def act(self, tensordict: TensorDictBase) -> TensorDictBase:
         """Write the runs' actions ([K, ...]) for one frame of their envs."""
 
+    def ends_episodes(self) -> bool:
+        """After a frame: whether the runs' episodes end here (truncated) before their next."""
+
     def observe(self, batch: TensorDictBase) -> None:
         """Take the runs' collected batch [K, T] (e.g. into their replay buffers)."""
 
@@ -139,16 +142,25 @@ class _OffPolicy:
         self.warmup = first.collect.init_random_frames
         apt = all(isinstance(run.loss, APTLoss) for run in runs)
         self.source_warmup = first.collect.source_frames if apt else 0  # others: all random
+        self.warmup_sources = runs[0].loss.num_sources if apt else 0
         self.spec = runs[0].env.action_spec
+        self._batch_frames = 0  # frames acted in the batch being collected
 
     def warming_up(self) -> bool:
         return self.runs[0].frames < self.warmup
 
+    def _warmup_block(self, frame: int) -> int:
+        """The source that acts at frame `frame` of the warm-up's `source_frames`: with S
+        sources, S equal blocks, source 0 first."""
+        return frame * self.warmup_sources // self.source_warmup
+
     def warmup_actions(self, tensordict: TensorDictBase) -> Tensor:
         """The warm-up's actions [K, A]: APT-RL's source actor mu_psi for the first
         `source_frames` frames (sampled, before any update), then uniform in the box. With
-        several sources, each acts for an equal share of those frames, source 0 first."""
-        frames = self.runs[0].frames
+        several sources, each acts for one block of those frames (`_warmup_block`), each
+        block from a reset (`ends_episodes`)."""
+        frames = self.runs[0].frames + self._batch_frames
+        self._batch_frames += 1
         if frames >= self.source_warmup:
             for run in self.runs:
                 run.ledger.acted("random")
@@ -156,7 +168,7 @@ class _OffPolicy:
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
-                i = frames * run.loss.num_sources // self.source_warmup
+                i = self._warmup_block(frames)
                 run.ledger.acted(source_actor_name(i))
                 with run.rng.active():
                     source = run.loss.source_actors[i]
@@ -195,7 +207,20 @@ class _OffPolicy:
         )
         return gaps[0] if sources == 1 else gaps
 
+    def ends_episodes(self) -> bool:
+        """With several sources: True where the next warm-up frame starts another source's
+        block, so that the driver truncates the runs' episodes there and every source's block
+        starts from a reset. A source's warm-up reward rate (`EpisodeLedger`), which picks the
+        deployed source, is then measured from the states that source meets alone, not from
+        the gait the previous source left (which made a helpful source earn less than random
+        actions on one seed). One source: never (its block is the episode's start)."""
+        frame = self.runs[0].frames + self._batch_frames
+        if self.warmup_sources < 2 or not 0 < frame < self.source_warmup:
+            return False
+        return self._warmup_block(frame) != self._warmup_block(frame - 1)
+
     def observe(self, batch: TensorDictBase) -> None:
+        self._batch_frames = 0
         for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
             run.ledger.observe(run_batch)
             run.buffer.extend(run_batch.to(run.device))
