@@ -17,7 +17,7 @@ import yaml
 from ..checkpoint import resolve_source
 from .claims import difference, outcome
 from .experiment_results import ExperimentResults
-from .report_figures import _band, _grid, _save, plt
+from .report_figures import draw_band, figure_grid, plt, save_figure
 from .statistics import curve_bands
 
 EARLY_FRAMES = 5000  # "the weights favour the helpful source within the first 5k frames"
@@ -127,7 +127,7 @@ def source_weights_figure(results: ExperimentResults, path: Path) -> Path | None
     tasks = [t for t in results.tasks if multi_source_algorithms(results, t)]
     if not tasks:
         return None
-    fig, axes = _grid(len(tasks), "each source's beta_i, mean over seeds (band: 95% CI)")
+    fig, axes = figure_grid(len(tasks), "each source's beta_i, mean over seeds (band: 95% CI)")
     for ax, task in zip(axes, tasks, strict=False):
         index = 0
         for algorithm in multi_source_algorithms(results, task):
@@ -144,9 +144,9 @@ def source_weights_figure(results: ExperimentResults, path: Path) -> Path | None
                 label = f"beta{i}: {Path(source).stem}"
                 if len(multi_source_algorithms(results, task)) > 1:
                     label = f"{algorithm} {label}"
-                _band(ax, frames, mean, low, high, label, plt.get_cmap("tab10")(index % 10))
+                draw_band(ax, frames, mean, low, high, label, plt.get_cmap("tab10")(index % 10))
                 index += 1
         ax.set_title(task, fontsize=9)
         ax.set_xlabel("frames")
         ax.set_ylabel("beta_i (mean since the last eval)")
-    return _save(fig, path)
+    return save_figure(fig, path)

@@ -52,7 +52,8 @@ def line_style(algorithm: str) -> str:
     return "-" if algorithm in COLORS else "--"
 
 
-def _grid(count: int, title: str) -> tuple[plt.Figure, np.ndarray]:
+def figure_grid(count: int, title: str) -> tuple[plt.Figure, np.ndarray]:
+    """A figure of `count` panels, at most four a row, titled `title`; the panels, flat."""
     columns = min(count, 4)
     rows = -(-count // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.4 * rows), squeeze=False)
@@ -62,13 +63,15 @@ def _grid(count: int, title: str) -> tuple[plt.Figure, np.ndarray]:
     return fig, axes.flat
 
 
-def _band(ax, frames, mean, low, high, label, c) -> None:
+def draw_band(ax, frames, mean, low, high, label, c) -> None:
+    """A mean curve in colour `c` and, when `low` is given, its confidence band."""
     ax.plot(frames, mean, color=c, label=label, lw=1.6, ls=line_style(label))
     if low is not None:
         ax.fill_between(frames, low, high, color=c, alpha=0.18, lw=0)
 
 
-def _save(fig: plt.Figure, path: Path) -> Path:
+def save_figure(fig: plt.Figure, path: Path) -> Path:
+    """Write `fig` to `path` with one legend for all its panels, and close it."""
     handles, labels = {}, []
     for ax in fig.axes:
         for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
@@ -98,7 +101,7 @@ def curves_figure(
     title: str = "",
 ) -> Path | None:
     """`column` over frames per task: each algorithm's mean over seeds and its 95% CI band."""
-    fig, axes = _grid(len(tasks), title)
+    fig, axes = figure_grid(len(tasks), title)
     drawn = False
     for ax, task in zip(axes, tasks, strict=False):
         for index, algorithm in enumerate(algorithms):
@@ -112,14 +115,14 @@ def curves_figure(
                 mean, low, high = curve_bands({"x": values[:, None, :]})["x"]
             else:
                 mean, low, high = values[0], None, None
-            _band(ax, frames, mean, low, high, algorithm, color(algorithm, index))
+            draw_band(ax, frames, mean, low, high, algorithm, color(algorithm, index))
         ax.set_title(task, fontsize=9)
         ax.set_xlabel("frames")
         ax.set_ylabel(ylabel)
     if not drawn:
         plt.close(fig)
         return None
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def tau_figure(
@@ -131,7 +134,7 @@ def tau_figure(
 ) -> Path | None:
     """tau_t of the return (each algorithm's mean minus the base's, on their common frames)
     with a two-sample bootstrap 95% CI band."""
-    fig, axes = _grid(
+    fig, axes = figure_grid(
         len(tasks),
         f"tau_t = return(algorithm) - return({base}), difference of the seed means (band: 95%"
         " two-sample bootstrap CI)",
@@ -150,7 +153,7 @@ def tau_figure(
                 continue
             drawn = True
             mean, low, high = difference_band(values[:, a], base_values[:, b])
-            _band(ax, common, mean, low, high, algorithm, color(algorithm, index))
+            draw_band(ax, common, mean, low, high, algorithm, color(algorithm, index))
         ax.axhline(0, color="k", lw=0.7)
         ax.set_title(task, fontsize=9)
         ax.set_xlabel("frames")
@@ -158,7 +161,7 @@ def tau_figure(
     if not drawn:
         plt.close(fig)
         return None
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def profile_figure(
