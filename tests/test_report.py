@@ -270,7 +270,7 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
             "apt_a": ([v - 50 for v in sac], {}, "a.pt"),
             "apt_b": ([v + 200 for v in sac], {}, "b.pt"),
             "apt_multi": (
-                [v + 400 for v in sac],
+                [-2000, *(v + 400 for v in sac[1:])],  # source 0 (a) deployed at frame 0
                 {"beta0": [np.nan, 0.1, 0.2, 0.1], "beta1": [np.nan, 2.0, 3.0, 1.0]},
                 "[a.pt, b.pt]",
             ),
@@ -287,7 +287,8 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     assert "The helpful one (higher single-source AUC): `b.pt`" in section
     better = next(line for line in section.splitlines() if "better single source (`apt_b`)" in line)
     sac = next(line for line in section.splitlines() if "SAC (`sac`)" in line)
-    assert better.endswith("| better |") and sac.endswith("| better |")
+    assert "| worse |" in better and better.endswith("| better |")  # with, without frame 0
+    assert "| better |" in sac and sac.endswith("| better |")
     assert "beta0 (a.pt) 0.133, beta1 (b.pt) 2: they favour the helpful source" in section
     assert (tmp_path / "source_weights.png").stat().st_size > 1000
     shutil.rmtree(tmp_path / task / "apt_b")  # until b's own cell has run, no verdict on it

@@ -22,7 +22,8 @@ class ExperimentResults:
     root: Path
     curves: pd.DataFrame  # task, algorithm, seed, frames, eval_return, [source_eval_return,
     # beta, q_gap, entropy_gap = alpha * log_prob_gap, ...: the tracked diagnostics]
-    runs: pd.DataFrame  # task, algorithm, seed, frames, final, auc, wall_time_s, status,
+    runs: pd.DataFrame  # task, algorithm, seed, frames, final, auc, auc_after_frame0,
+    # wall_time_s, status,
     # config_task (the registered task name the run trained on)
 
     @classmethod
@@ -58,6 +59,10 @@ class ExperimentResults:
                     "frames": int(table["frames"].iloc[-1]),
                     "final": float(curve.returns[-1]),
                     "auc": area_under_curve(curve),
+                    # without the frame-0 evaluation (its policy is chosen before any frame)
+                    "auc_after_frame0": area_under_curve(curve.after(0))
+                    if (curve.frames > 0).any()
+                    else float("nan"),
                     "wall_time_s": summary.get("wall_time_s"),
                     "status": run_status(summary),  # "dead": killed while running
                     "config_task": config_task or task,

@@ -58,6 +58,11 @@ class Curve:
         """The curve's first `end` points."""
         return Curve(self.frames[:end], self.returns[:end])
 
+    def after(self, frame: float) -> Curve:
+        """The curve's points past `frame` frames (at least one must be)."""
+        keep = self.frames > frame
+        return Curve(self.frames[keep], self.returns[keep])
+
 
 def average_return(curve: Curve) -> float:
     """G_t: the return at the curve's last eval."""

@@ -21,6 +21,9 @@ from .report_figures import draw_band, figure_grid, plt, save_figure
 from .statistics import curve_bands
 
 EARLY_FRAMES = 5000  # "the weights favour the helpful source within the first 5k frames"
+# the AUC, and the AUC without the frame-0 evaluation: before any target frame a run of
+# several sources can only deploy the one listed first, whichever helps
+AUC_MEASURES = ("auc", "auc_after_frame0")
 
 
 def multi_source_algorithms(results: ExperimentResults, task: str) -> list[str]:
@@ -70,7 +73,8 @@ def early_weights(results: ExperimentResults, task: str, algorithm: str, sources
 def multi_source_section(results: ExperimentResults) -> list[str]:
     """The report's lines on every multi-source cell: AUC against the better single source
     (the one of higher mean AUC on that target; against each that ran, until every source's
-    has) and SAC, and the early weights."""
+    has) and SAC, with and without the frame-0 evaluation (`AUC_MEASURES`), and the early
+    weights."""
     lines: list[str] = []
     for task in results.tasks:
         for algorithm in multi_source_algorithms(results, task):
@@ -87,10 +91,10 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
             )
             rows = []
             for name, base in [*bases, ("SAC", "sac")]:
-                estimate = difference(results, task, algorithm, base)
-                if estimate is not None:
-                    label = f"{name} (`{base}`)"
-                    rows.append(f"| {label} | {estimate.format()} | {outcome(estimate)} |")
+                cells = [difference(results, task, algorithm, base, m) for m in AUC_MEASURES]
+                if None not in cells:
+                    text = " | ".join(f"{e.format()} | {outcome(e)}" for e in cells)
+                    rows.append(f"| {name} (`{base}`) | {text} |")
             favoured = int(np.nanargmax(weights)) if not np.isnan(weights).all() else None
             pairs = enumerate(zip(sources, weights, strict=True))
             weights_text = ", ".join(f"beta{i} ({s}) {w:.3g}" for i, (s, w) in pairs)
@@ -110,8 +114,9 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                     + " only."
                 ),
                 "",
-                "| `" + algorithm + "` minus | AUC difference, 95% CI | outcome |",
-                "|---|---|---|",
+                "| `" + algorithm + "` minus | AUC difference, 95% CI | outcome "
+                "| the same after frame 0 | outcome |",
+                "|---|---|---|---|---|",
                 *rows,
                 "",
                 f"Mean weights up to {EARLY_FRAMES} frames: {weights_text}: they favour {verdict}.",
