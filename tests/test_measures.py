@@ -32,6 +32,8 @@ def test_area_under_curve_by_hand():
     # trapezoids 0.5*100*5 + 0.5*100*15 + 0.5*100*18 = 1900, over 300 frames
     assert area_under_curve(STEP) == pytest.approx(1900 / 300)
     assert area_under_curve(Curve([0, 10, 20], [0, 10, 10])) == pytest.approx(150 / 20)
+    # without the frame-0 point: the area over [10, 20] only
+    assert area_under_curve(Curve([0, 10, 20], [-90, 10, 20]).after(0)) == pytest.approx(15)
 
 
 def test_samples_to_threshold_and_never():
