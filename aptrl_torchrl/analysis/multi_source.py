@@ -135,7 +135,8 @@ def source_weights_figure(results: ExperimentResults, path: Path) -> Path | None
     fig, axes = figure_grid(len(tasks), "each source's beta_i, mean over seeds (band: 95% CI)")
     for ax, task in zip(axes, tasks, strict=False):
         index = 0
-        for algorithm in multi_source_algorithms(results, task):
+        several = multi_source_algorithms(results, task)
+        for algorithm in several:
             for i, source in enumerate(cell_sources(results, task, algorithm)):
                 frames, values = results.curve_matrix(task, algorithm, f"beta{i}")
                 keep = ~np.isnan(values).any(0)
@@ -147,7 +148,7 @@ def source_weights_figure(results: ExperimentResults, path: Path) -> Path | None
                 else:
                     mean, low, high = values[0], None, None
                 label = f"beta{i}: {Path(source).stem}"
-                if len(multi_source_algorithms(results, task)) > 1:
+                if len(several) > 1:
                     label = f"{algorithm} {label}"
                 draw_band(ax, frames, mean, low, high, label, plt.get_cmap("tab10")(index % 10))
                 index += 1

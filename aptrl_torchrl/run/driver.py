@@ -203,11 +203,12 @@ class Driver:
         for _ in range(frames):
             self.safe_point()
             transition, self._state = self.env.step_and_maybe_reset(self._act(self._state))
-            ends = torch.cat(
-                [torch.full((rows.stop - rows.start,), u.ends_episodes()) for u, rows in self._rows]
-            )
-            if ends.any():
-                self._state = self._truncate(transition, self._state, ends)
+            ends = [(rows, updater.ends_episodes()) for updater, rows in self._rows]
+            if any(end for _, end in ends):
+                mask = torch.zeros(len(self.runs), dtype=torch.bool)
+                for rows, end in ends:
+                    mask[rows] = end
+                self._state = self._truncate(transition, self._state, mask)
             steps.append(transition)
         return torch.stack(steps, dim=1)
 
@@ -217,12 +218,11 @@ class Driver:
         """End the episodes of the `ends` rows [N] at `transition` as a time limit does
         (``truncated``: the next state is still bootstrapped) and reset them; the state to act
         from next. Rows whose episode ended at this step anyway are left alone."""
-        mask = ends.view(-1, 1) & ~transition["next", "done"].view(-1, 1)
+        done = transition["next", "done"]
+        mask = ends.view_as(done) & ~done
         for key in ("truncated", "done"):
-            transition["next", key] = transition["next", key] | mask.view_as(
-                transition["next", key]
-            )
-            state[key] = state[key] | mask.view_as(state[key])
+            transition["next", key] = transition["next", key] | mask
+            state[key] = state[key] | mask
         return self.env.maybe_reset(state)
 
     def step(self) -> None:
