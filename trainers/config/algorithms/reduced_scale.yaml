@@ -1,4 +1,4 @@
-# The algorithms of the reduced-scale reproduction (experiment=halfcheetah_slice1, slice2):
+# The algorithms of the reduced-scale experiments (halfcheetah_slice1, slice2, multi_source, ...):
 # each a script and its overrides. Every off-policy learner gets 2k warm-up frames (random
 # actions; APT-RL acts with the source for the first 1000 of them, fine-tuning for all, and
 # updates from 2k frames), then 50
@@ -49,3 +49,16 @@ ppo:                      # REPAINT's own baseline: PPO from scratch (no source 
   script: repaint
   fused: false
   overrides: [eval.interval=2048, repaint.kickstart_coef=0.0, repaint.alpha_instance=0.0]
+apt_backward:             # from the backward HalfCheetah source alone (trained on reward/T2)
+  script: apt
+  overrides: [source=checkpoints/halfcheetah_backward_source.pt, tau.mode=off,
+              collector.init_random_frames=2000, eval.interval=1500]
+apt_multi:                # from both sources: each its own critic and beta_i (500 warm-up frames each)
+  script: apt
+  overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
+              tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
+apt_multi_cup:            # from both sources, with CUP's per-state choice of one source
+  script: apt
+  overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
+              loss.source_choice=cup, tau.mode=off, collector.init_random_frames=2000,
+              eval.interval=1500]

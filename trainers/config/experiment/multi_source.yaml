@@ -21,20 +21,6 @@ frames: 15000
 seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # they choose between source_choice=all (the default) and cup
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
-algorithms:
-  apt_backward:
-    script: apt
-    overrides: [source=checkpoints/halfcheetah_backward_source.pt, tau.mode=off,
-                collector.init_random_frames=2000, eval.interval=1500]
-  apt_multi:
-    script: apt
-    overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
-                tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
-  apt_multi_cup:
-    script: apt
-    overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
-                loss.source_choice=cup, tau.mode=off, collector.init_random_frames=2000,
-                eval.interval=1500]
 grid:                       # launch order: both sources and the backward one, then CUP
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
     algorithms: [apt_multi, apt_backward]
