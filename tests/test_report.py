@@ -274,6 +274,11 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
                 {"beta0": [np.nan, 0.1, 0.2, 0.1], "beta1": [np.nan, 2.0, 3.0, 1.0]},
                 "[a.pt, b.pt]",
             ),
+            "apt_multi_cup": (  # the same curve 100 lower after frame 0
+                [-2000, *(v + 300 for v in sac[1:])],
+                {"beta0": [np.nan, 0.1, 0.2, 0.1], "beta1": [np.nan, 2.0, 3.0, 1.0]},
+                "[a.pt, b.pt]",
+            ),
         }
         for algorithm, (returns, extra, source) in cells.items():
             folder = tmp_path / task / algorithm / f"seed{seed}"
@@ -290,6 +295,10 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     assert "| worse |" in better and better.endswith("| better |")  # with, without frame 0
     assert "| better |" in sac and sac.endswith("| better |")
     assert "beta0 (a.pt) 0.133, beta1 (b.pt) 2: they favour the helpful source" in section
+    cup = section.split("`apt_multi_cup` on halfcheetah/reward/T1")[1]
+    assert "multi-source (`apt_multi`)" not in section.split("`apt_multi_cup` on")[0]
+    versus = next(line for line in cup.splitlines() if "multi-source (`apt_multi`)" in line)
+    assert versus.endswith("| worse |")  # 100 lower at every evaluation after frame 0
     assert (tmp_path / "source_weights.png").stat().st_size > 1000
     shutil.rmtree(tmp_path / task / "apt_b")  # until b's own cell has run, no verdict on it
     section = write_report(tmp_path).read_text().split("## Several sources")[1]

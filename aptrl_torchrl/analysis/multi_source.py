@@ -73,11 +73,12 @@ def early_weights(results: ExperimentResults, task: str, algorithm: str, sources
 def multi_source_section(results: ExperimentResults) -> list[str]:
     """The report's lines on every multi-source cell: AUC against the better single source
     (the one of higher mean AUC on that target; against each that ran, until every source's
-    has) and SAC, with and without the frame-0 evaluation (`AUC_MEASURES`), and the early
-    weights."""
+    has), the target's multi-source cells listed before it, and SAC, with and without the
+    frame-0 evaluation (`AUC_MEASURES`), and the early weights."""
     lines: list[str] = []
     for task in results.tasks:
-        for algorithm in multi_source_algorithms(results, task):
+        several = multi_source_algorithms(results, task)
+        for index, algorithm in enumerate(several):
             sources = cell_sources(results, task, algorithm)
             singles = single_source_cells(results, task, sources)
             aucs = {s: float(results.scores("auc", a, [task]).mean()) for s, a in singles.items()}
@@ -89,8 +90,10 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                 if complete
                 else [(f"{source} alone", cell) for source, cell in singles.items()]
             )
+            # a later multi-source form (CUP's choice, say) against each one listed before it
+            others = [("multi-source", other) for other in several[:index]]
             rows = []
-            for name, base in [*bases, ("SAC", "sac")]:
+            for name, base in [*bases, *others, ("SAC", "sac")]:
                 cells = [difference(results, task, algorithm, base, m) for m in AUC_MEASURES]
                 if None not in cells:
                     text = " | ".join(f"{e.format()} | {outcome(e)}" for e in cells)
