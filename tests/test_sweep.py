@@ -199,3 +199,27 @@ def test_a_local_ray_instance_gives_the_local_launchers_results(local_sweep, tmp
     ray = result_files(tmp_path / "ray" / "results" / "smoke")
     assert len(ray) == 2 * 3 + 2  # sac's two seeds, the similarity table, experiment.yaml
     assert ray == {key: local[key] for key in ray}
+
+
+@pytest.mark.parametrize(
+    "name", sorted(p.stem for p in (ROOT / "trainers" / "config" / "experiment").glob("*.yaml"))
+)
+def test_every_shipped_experiment_names_known_tasks_and_existing_checkpoints(name):
+    """A typo in a shipped experiment (an undefined algorithm, an unknown task, a checkpoint
+    that is not there) fails here, not hours into a sweep."""
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from aptrl_torchrl.tasks import get_task
+
+    with initialize_config_dir(str(ROOT / "trainers" / "config"), version_base=None):
+        cfg = compose("sweep", [f"experiment={name}"])
+    experiment = Experiment.from_dict(OmegaConf.to_container(cfg.experiment, resolve=True))
+    assert experiment.cells
+    for task, algorithm in experiment.cells:
+        get_task(task)
+        for override in experiment.algorithms[algorithm].overrides:
+            key, _, value = override.partition("=")
+            if key in ("source", "checkpoint"):
+                for path in value.strip("[]").split(","):
+                    assert (ROOT / path).is_file(), f"{name}: {algorithm} names {path}"
