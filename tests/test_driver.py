@@ -294,6 +294,33 @@ def test_the_actor_worth_more_acts_from_the_start_of_an_episode(tmp_path, fast):
 
 
 @pytest.mark.parametrize("fast", [True, False])
+def test_a_guarded_source_acts_only_while_it_earns_at_least_the_target_actor(tmp_path, fast):
+    """`collector.behaviour="guarded"`: A_S - A_T > 0 is not enough; the source's measured
+    reward per step must also be at least the target actor's (before it acted: the random
+    warm-up's)."""
+    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
+    run.settings = replace(run.settings, collect=replace(run.settings.collect, behaviour="guarded"))
+    updater = make_updater([run], fast)
+    run.frames = 1000  # after the warm-up
+    state = run.env.reset().unsqueeze(0)
+    state["is_init"] = torch.ones_like(state["done"])
+    run.source_worths = [1.0]  # the critics rate the source higher throughout
+
+    def acts_as_source(source_rate: float, other: str, other_rate: float) -> bool:
+        for actor in run.ledger.actors:
+            run.ledger.rewards[actor].clear()
+        run.ledger.rewards["source"].extend([source_rate] * 10)
+        run.ledger.rewards[other].extend([other_rate] * 10)
+        action = updater.act(state.clone())["action"]
+        return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
+
+    assert acts_as_source(1.0, "random", 0.5)
+    assert not acts_as_source(-3.0, "random", -0.3)  # the critic alone would let it act
+    assert not acts_as_source(1.0, "target", 2.0)
+    assert acts_as_source(2.0, "target", 2.0)
+
+
+@pytest.mark.parametrize("fast", [True, False])
 def test_each_sources_warm_up_block_starts_from_a_reset(tmp_path, fast):
     """Two sources (constant actions 0.5, -0.5), `source_frames=100`: frames 0-49 are source
     0's, 50-99 source 1's, and the episode is truncated (not terminated) after frame 49, so

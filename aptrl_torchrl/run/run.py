@@ -280,13 +280,18 @@ class Run:
         return max(range(len(betas)), key=betas.__getitem__)
 
     def choose_behaviour(self) -> None:
-        """At an episode's start (`collector.behaviour="worth"`): the candidate source
-        (`_acting_candidate`) acts if it is worth more than the target actor, by the last
-        update round's A_S - A_T."""
-        if self.settings.collect.behaviour == "worth":
+        """At an episode's start (`collector.behaviour` "worth" or "guarded"): the candidate
+        source (`_acting_candidate`) acts if it is worth more than the target actor, by the
+        last update round's A_S - A_T, and ("guarded") earned at least the target actor's
+        reward per step."""
+        behaviour = self.settings.collect.behaviour
+        if behaviour in ("worth", "guarded"):
             self.acting_index = self._acting_candidate()
             worths = self.source_worths
-            self.acting_source = worths is not None and worths[self.acting_index] > 0
+            acts = worths is not None and worths[self.acting_index] > 0
+            if behaviour == "guarded":
+                acts = acts and self.ledger.source_earns_more(self.acting_index)
+            self.acting_source = acts
 
     def count_acting(self) -> None:
         """One frame after the warm-up, by the source or the target actor."""

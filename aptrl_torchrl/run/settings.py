@@ -19,7 +19,7 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
 
 
 # who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
-BEHAVIOURS = ("target", "worth")
+BEHAVIOURS = ("target", "worth", "guarded")
 DEPLOYS = ("target", "worth", "returns")
 # how APT-RL's target actor (and critic) start their updates (`RunSettings.init_target`)
 INIT_TARGETS = ("scratch", "source", "guarded")
@@ -92,7 +92,10 @@ class CollectSettings:
     `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
     paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the
     last update round's A_S - A_T was > 0 (the source is worth more), else pi_phi; so the
-    source's own updates see its own data (docs/design.md section 13)."""
+    source's own updates see its own data (docs/design.md section 13). ``"guarded"``: as
+    ``"worth"``, and the source's measured reward per step must also be at least the target
+    actor's (`EpisodeLedger.source_earns_more`, the return guard's evidence), so that a
+    source whose critic still rates it by its source task does not play the episodes."""
 
     total_frames: int = 100_000
     frames_per_batch: int = 50

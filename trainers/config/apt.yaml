@@ -45,7 +45,9 @@ collector:
   source_frames: null     # the first this many of them act with the source actor (null: half;
                           # 0: all random; docs/design.md section 10)
   behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the
-                          # source if A_S - A_T > 0) | target (pi_phi, the paper)
+                          # source if A_S - A_T > 0) | guarded (worth, and the source
+                          # earned at least the target actor's reward per step) | target
+                          # (pi_phi, the paper)
 deploy: returns           # the policy handed to the user (eval_return, checkpoint): returns
                           # (the source while its recent training frames earned at least the
                           # target actor's reward per step) | target (the paper) | worth (the

@@ -62,3 +62,7 @@ apt_multi_cup:            # from both sources, with CUP's per-state choice of on
   overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
               loss.source_choice=cup, tau.mode=off, collector.init_random_frames=2000,
               eval.interval=1500]
+apt_backward_guarded:     # apt_backward with collector.behaviour=guarded (the source acts only
+  script: apt             # while it earns at least the target actor's reward per step)
+  overrides: [source=checkpoints/halfcheetah_backward_source.pt, collector.behaviour=guarded,
+              tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]

@@ -26,3 +26,5 @@ grid:                       # launch order: both sources and the backward one, t
     algorithms: [apt_multi, apt_backward]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
     algorithms: [apt_multi_cup]
+  - tasks: [halfcheetah/damping/T4, halfcheetah/reward/T1]  # who acts: guarded against worth
+    algorithms: [apt_backward_guarded]
