@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import math
 
 import pytest
 import torch
@@ -232,6 +233,30 @@ def test_the_return_guard_caps_beta_alike_in_both_paths(measured):
     gap = out["advantage_source"] - out["advantage_target"]
     expected = gap.clamp(max=measured).exp().clamp(max=100.0)  # one beta per step
     torch.testing.assert_close(out["beta"], expected)
+
+
+def test_each_runs_return_guard_caps_only_its_own_beta():
+    """One source, K=2 runs with different measured gaps (as the updater sets them, [K]):
+    each run's beta, transfer and actor losses are its own `APTLoss`'s, not a mix of every
+    run's caps."""
+    losses = [make_loss("apt", seed=seed, advantage="worth", return_guard=True) for seed in (0, 20)]
+    gaps = torch.tensor([0.5, -3.0])
+    batches = [random_batch(24, seed=1), random_batch(24, seed=2)]
+    singles, noises = [], []
+    for loss, batch, gap in zip(losses, batches, gaps, strict=True):
+        loss.source_rate_gap.fill_(gap)
+        out, draws, _ = eager(loss, batch)
+        singles.append(out)
+        noises.append(draws)
+    fused = FusedUpdate(losses, lr=3e-4, alpha_lr=3e-4)
+    fused.source_rate_gap.copy_(gaps)
+    fused_out = fused(
+        torch.stack(batches), noise=[torch.stack(d) for d in zip(*noises, strict=True)]
+    )
+    for k, single in enumerate(singles):
+        for key in ("beta", "loss_transfer", "loss_actor"):
+            torch.testing.assert_close(fused_out[key][k], single[key], atol=TOL, rtol=TOL, msg=key)
+    assert singles[1]["beta"].max() <= math.exp(-3.0) + 1e-6
 
 
 def test_a_sequential_step_is_the_eager_sequential_step():

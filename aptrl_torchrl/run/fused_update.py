@@ -271,8 +271,9 @@ class FusedUpdate(nn.Module):
             for name in APT_OPTIONS:
                 setattr(self, name, getattr(first, name))
             self.num_updates = int(first.num_updates)
-            shape = (self.k,) if self.s == 1 else (self.s, self.k)  # each source's, [S, K]
-            self.register_buffer("source_rate_gap", torch.full(shape, float("inf")))
+            # each source's, [S, K] (one source too: the terms carry a sources axis, and a
+            # [K] gap would broadcast against it as if it were one); a [K] copy fills it
+            self.register_buffer("source_rate_gap", torch.full((self.s, self.k), float("inf")))
             self._mirror("source")
             self.source.requires_grad_(self.sync_source)
             self.same_widths = all(  # then all actors run as one ensemble of (1 + S)K members
