@@ -100,6 +100,14 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
+  apt_backward_guarded:
+    script: apt
+    overrides:
+    - source=checkpoints/halfcheetah_backward_source.pt
+    - collector.behaviour=guarded
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
 name: multi_source_heldout
 description: Multi-source APT-RL against each single source and SAC on held-out seeds
   100-104, reward T1 and damping T4, 15k frames
