@@ -100,6 +100,14 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
+  apt_backward_guarded:
+    script: apt
+    overrides:
+    - source=checkpoints/halfcheetah_backward_source.pt
+    - collector.behaviour=guarded
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
 name: multi_source
 description: APT-RL from a forward and a backward HalfCheetah source, alone and together,
   on reward T1 and damping T4, 15k frames
@@ -128,3 +136,8 @@ grid:
   - halfcheetah/damping/T4
   algorithms:
   - apt_multi_cup
+- tasks:
+  - halfcheetah/damping/T4
+  - halfcheetah/reward/T1
+  algorithms:
+  - apt_backward_guarded
