@@ -74,6 +74,36 @@ algorithms:
     - eval.interval=2048
     - repaint.kickstart_coef=0.0
     - repaint.alpha_instance=0.0
+  apt_backward:
+    script: apt
+    overrides:
+    - source=checkpoints/halfcheetah_backward_source.pt
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+  apt_multi:
+    script: apt
+    overrides:
+    - source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+  apt_multi_cup:
+    script: apt
+    overrides:
+    - source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]
+    - loss.source_choice=cup
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+  apt_backward_guarded:
+    script: apt
+    overrides:
+    - source=checkpoints/halfcheetah_backward_source.pt
+    - collector.behaviour=guarded
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
 name: halfcheetah_100k
 description: HalfCheetah damping T1, T4, reward T1 (and T2) at 100k frames, seeds
   200-204
