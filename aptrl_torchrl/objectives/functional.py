@@ -260,7 +260,13 @@ def transfer_term(
         beta = beta if options.beta_grad else beta.detach()
         if options.return_guard and source_rate_gap is not None:
             shape = source_rate_gap.shape + (1,) * (beta.ndim - source_rate_gap.ndim)
-            beta = torch.minimum(beta, source_rate_gap.reshape(shape).exp())
+            capped = torch.minimum(beta, source_rate_gap.reshape(shape).exp())
+            if capped.shape != beta.shape:  # the gap must index beta's leading dims
+                raise ValueError(
+                    f"source_rate_gap of shape {tuple(source_rate_gap.shape)} does not lead "
+                    f"beta's shape {tuple(beta.shape)}."
+                )
+            beta = capped
     else:
         beta = torch.full_like(gap, float(options.beta)).detach()
     if options.j2 == "bce":
