@@ -32,6 +32,8 @@ def test_only_episodes_one_actor_played_throughout_count():
     ledger.observe(frames([1, 0, 1, 0, 1, 0], [0, 1, 0, 1, 0, 0], [1, 3, -1, -2, 5, 6]))
     assert ledger.last_return("source") == 3 and ledger.last_return("random") == -2
     assert math.isnan(ledger.last_return("target"))
+    assert ledger.episodes == {"source": 1, "random": 1}  # whole episodes, per step:
+    assert (ledger.last_episode_rate("source"), ledger.last_episode_rate("random")) == (1.5, -1)
     ledger.acted("source")  # the running episode changes actor: it counts for none
     ledger.acted("target")
     ledger.observe(frames([0, 0], [0, 1], [7, 9]))
@@ -40,6 +42,7 @@ def test_only_episodes_one_actor_played_throughout_count():
     again = EpisodeLedger()
     again.load_state_dict(state)
     assert again.returns == ledger.returns
+    assert (again.episodes, again.episode_rates) == (ledger.episodes, ledger.episode_rates)
     with pytest.raises(ValueError, match="actor must be one of"):
         ledger.acted("teacher")
 

@@ -20,7 +20,8 @@ def source_actor_name(i: int) -> str:
 
 class EpisodeLedger:
     """The actor of each collected frame (`acted`, one call per frame), the return of the
-    last finished training episode that one actor played throughout (`last_return`), and each
+    last finished training episode that one actor played throughout (`last_return`; its reward
+    per step: `last_episode_rate`; their count: `episodes`), and each
     actor's mean reward per step over its last `window` frames (`reward_rate`).
 
     Episodes that changed actor midway (e.g. across the end of the warm-up) have no return;
@@ -34,6 +35,10 @@ class EpisodeLedger:
         self._pending: list[str] = []  # this batch's actors, frame by frame
         self._episode: str | None = None  # the actor of the running episode, or "mixed"
         self.returns: dict[str, float] = {}
+        # each actor's whole training episodes: how many ended, the last one's reward per step
+        self.episodes: dict[str, int] = {}
+        self.episode_rates: dict[str, float] = {}
+        self._steps = 0  # frames of the running episode
         self.window = window
         self.rewards: dict[str, deque] = {a: deque(maxlen=window) for a in self.actors}
 
@@ -59,18 +64,25 @@ class EpisodeLedger:
         for actor, start, done, total, reward in frames:
             self.rewards[actor].append(reward)
             if start:
-                self._episode = actor
+                self._episode, self._steps = actor, 0
             elif actor != self._episode:
                 self._episode = "mixed"
+            self._steps += 1
             if done:
                 if self._episode in self.actors:
                     self.returns[self._episode] = total
+                    self.episodes[self._episode] = self.episodes.get(self._episode, 0) + 1
+                    self.episode_rates[self._episode] = total / self._steps
                 self._episode = None
         self._pending.clear()
 
     def last_return(self, actor: str) -> float:
         """The return of `actor`'s last whole training episode (NaN before one)."""
         return self.returns.get(actor, math.nan)
+
+    def last_episode_rate(self, actor: str) -> float:
+        """The reward per step of `actor`'s last whole training episode (NaN before one)."""
+        return self.episode_rates.get(actor, math.nan)
 
     def reward_rate(self, actor: str) -> float:
         """`actor`'s mean reward per step over its last `window` frames (NaN before any)."""
@@ -98,10 +110,20 @@ class EpisodeLedger:
 
     def state_dict(self) -> dict[str, Any]:
         rewards = {a: list(r) for a, r in self.rewards.items()}
-        return {"episode": self._episode, "returns": dict(self.returns), "rewards": rewards}
+        return {
+            "episode": self._episode,
+            "returns": dict(self.returns),
+            "rewards": rewards,
+            "episodes": dict(self.episodes),
+            "episode_rates": dict(self.episode_rates),
+            "steps": self._steps,
+        }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self._episode, self.returns = state["episode"], dict(state["returns"])
+        self.episodes = dict(state.get("episodes", {}))  # resume files from before they were
+        self.episode_rates = dict(state.get("episode_rates", {}))  # kept hold none
+        self._steps = state.get("steps", 0)
         for actor, rewards in state.get("rewards", {}).items():
             self.rewards[actor] = deque(rewards, maxlen=self.window)
         self._pending.clear()

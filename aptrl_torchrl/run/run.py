@@ -37,6 +37,7 @@ from .liveness import running_marker
 from .metrics import LossMeans, MetricsTable, summarize
 from .resume import env_state, set_env_state, truncate_table
 from .settings import RunSettings
+from .source_floor import SourceFloor
 from .streams import stream_seed
 
 
@@ -163,6 +164,14 @@ class Run:
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
         # who acted in the training episodes, and their returns
         self.ledger = EpisodeLedger(sources=getattr(loss, "num_sources", 1))
+        # APT-RL's source floor (`RunSettings.source_floor`): None where off
+        self.source_floor: SourceFloor | None = None
+        if settings.source_floor:
+            if source_actor is None:
+                raise ValueError(
+                    f"source_floor keeps APT-RL's source actors: {settings.algorithm} has none."
+                )
+            self.source_floor = SourceFloor(len(self.source_actors))
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
@@ -313,6 +322,8 @@ class Run:
             self.acted = {"frames": 0, "source": 0}
             for actor in self.ledger.actors[:-1]:  # last training episode each actor played
                 extra[f"train_return_{actor}"] = self.ledger.last_return(actor)
+            if self.source_floor is not None:  # how often a source's kept weights came back
+                extra["source_restores"] = self.source_floor.restores
         row = self.evaluator.evaluate(
             self.frames,
             self.updates,
@@ -437,6 +448,7 @@ class Run:
                 "acted": dict(self.acted),
                 "ledger": self.ledger.state_dict(),
                 "target_from_source": self.target_from_source,
+                "source_floor": self.source_floor and self.source_floor.state_dict(),
             },
         }
 
@@ -473,6 +485,8 @@ class Run:
             self.acted = dict(choice["acted"])
             self.ledger.load_state_dict(choice["ledger"])
             self.target_from_source = choice.get("target_from_source")
+            if self.source_floor is not None and choice.get("source_floor"):
+                self.source_floor.load_state_dict(choice["source_floor"])
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

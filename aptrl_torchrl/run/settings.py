@@ -173,6 +173,12 @@ class RunSettings:
     least the reward per step of its random frames (`EpisodeLedger.source_earns_more`), else
     ``"scratch"``: an adversarial source is not copied. Needs a source of the target actor's
     widths.
+
+    `source_floor` (APT-RL only): keep each source's weights of its best whole training
+    episode and put them back after one that earned less per step than its first, unchanged
+    episode did (`SourceFloor`), so that the source update J1(psi) cannot leave a source
+    worse than it came. False: the source update runs unchecked (the paper, the authors'
+    code).
     """
 
     task: str
@@ -186,6 +192,7 @@ class RunSettings:
     tracked: tuple[str, ...] = ()
     deploy: str = "target"
     init_target: str = "scratch"
+    source_floor: bool = False
 
     def __post_init__(self) -> None:
         _choice("deploy", self.deploy, DEPLOYS)

@@ -198,6 +198,27 @@ class _OffPolicy:
             if run.starts_from_source():
                 copy_source_into_target(run.loss)
 
+    def keep_sources(self) -> None:
+        """Before an update round: each run's `SourceFloor` reviews its sources
+        (`_review_sources`)."""
+        self._review_sources()
+
+    def _review_sources(
+        self, before: Callable[[], None] = lambda: None, after: Callable[[], None] = lambda: None
+    ) -> None:
+        """Each run's `SourceFloor` (`RunSettings.source_floor`)
+        reviews the sources' whole training episodes since the last round, keeping a source's
+        best weights and putting them back below its floor. `before` runs once ahead of any
+        review, `after` once where weights were put back (the fused path's copies between its
+        ensembles and the losses)."""
+        due = [run for run in self.runs if run.source_floor and run.source_floor.due(run.ledger)]
+        if not due:
+            return
+        before()
+        restored = [run.source_floor.review(run.ledger, run.loss) for run in due]
+        if any(restored):
+            after()
+
     def source_rate_gaps(self) -> Tensor:
         """Each run's `EpisodeLedger.source_rate_gap` [K] (several sources: [S, K]), for
         `APTLoss`'s return guard."""
@@ -259,6 +280,7 @@ class EagerUpdater(_OffPolicy):
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         self.start_from_source()
+        self.keep_sources()
         out = []
         gaps = self.source_rate_gaps()
         gaps = gaps if gaps.ndim == 1 else gaps.T  # [K] or [K, S]
@@ -376,6 +398,7 @@ class FusedUpdater(_OffPolicy):
                 self.fused.write_back()
                 self.start_from_source()
                 self.fused.read_back()
+            self.keep_sources()
             self.fused.source_rate_gap.copy_(self.source_rate_gaps())
         total = None
         for _ in range(self.updates_per_batch):
@@ -385,6 +408,11 @@ class FusedUpdater(_OffPolicy):
             total = out if total is None else total + out
         mean = total / max(self.updates_per_batch, 1)
         return list(mean.unbind(0))
+
+    def keep_sources(self) -> None:
+        """`_OffPolicy.keep_sources` on the losses: the ensembles' weights are written into
+        them first, and read back where a source's were put back."""
+        self._review_sources(self.fused.write_back, self.fused.read_back)
 
     def sync(self) -> None:
         self.fused.write_back()

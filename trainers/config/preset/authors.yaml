@@ -21,6 +21,7 @@ collector:
   behaviour: target       # their target actor acts ...
 deploy: target            # ... and is the policy they report
 init_target: scratch      # their target actor starts from scratch
+source_floor: false       # their source update runs unchecked
 eval:
   interval: 1000
   episodes: 10

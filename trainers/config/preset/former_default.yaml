@@ -9,3 +9,4 @@ collector:
   behaviour: target
 deploy: target
 init_target: scratch
+source_floor: false

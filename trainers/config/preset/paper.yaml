@@ -18,3 +18,4 @@ collector:
   behaviour: target
 deploy: target
 init_target: scratch
+source_floor: false
