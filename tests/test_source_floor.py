@@ -20,7 +20,8 @@ def floor_run(tmp_path) -> Run:
     torch.manual_seed(0)
     loss, actor = build_apt_loss(env, constant_source(tmp_path / "source.pt"), SAC)
     run_settings = replace(settings(0, total_frames=150), source_floor=True)
-    return Run(run_settings, tmp_path / "run", loss, actor, env=env, source_actor=loss.source_actors)
+    sources = loss.source_actors
+    return Run(run_settings, tmp_path / "run", loss, actor, env=env, source_actor=sources)
 
 
 def last_bias(run: Run) -> torch.Tensor:
