@@ -257,8 +257,9 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
 
 
 def test_the_multi_source_section_compares_with_the_better_single_source(tmp_path):
-    """`apt_multi` (sources a.pt, b.pt) against `apt_b` (b alone, the better single source)
-    and SAC; its early weights favour b (beta1 > beta0 up to 5k frames)."""
+    """`apt_multi` (sources a.pt, b.pt) against `apt_b` (b alone, the better single source),
+    b fine-tuned and unchanged, and SAC; its early weights favour b (beta1 > beta0 up to 5k
+    frames)."""
     from aptrl_torchrl.analysis.report import write_report
 
     task = "halfcheetah/reward/T1"
@@ -274,12 +275,16 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
                 {"beta0": [np.nan, 0.1, 0.2, 0.1], "beta1": [np.nan, 2.0, 3.0, 1.0]},
                 "[a.pt, b.pt]",
             ),
+            "finetune_a": ([v + 900 for v in sac], {}, "a.pt"),  # not the helpful source's
+            "finetune_b": ([v + 600 for v in sac], {}, "b.pt"),
             "apt_multi_cup": (  # the same curve 100 lower after frame 0
                 [-2000, *(v + 300 for v in sac[1:])],
                 {"beta0": [np.nan, 0.1, 0.2, 0.1], "beta1": [np.nan, 2.0, 3.0, 1.0]},
                 "[a.pt, b.pt]",
             ),
         }
+        if seed == 0:  # deterministic: one seed
+            cells["zeroshot_b"] = ([150] * 4, {}, "b.pt")
         for algorithm, (returns, extra, source) in cells.items():
             folder = tmp_path / task / algorithm / f"seed{seed}"
             write_run(folder, returns, beta=[1.0] * 4, task=task, extra=extra)
@@ -294,6 +299,10 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     sac = next(line for line in section.splitlines() if "SAC (`sac`)" in line)
     assert "| worse |" in better and better.endswith("| better |")  # with, without frame 0
     assert "| better |" in sac and sac.endswith("| better |")
+    tuned = next(line for line in section.splitlines() if "fine-tuning the helpful" in line)
+    assert "(`finetune_b`)" in tuned and tuned.endswith("| worse |")  # 200 lower throughout
+    unchanged = next(line for line in section.splitlines() if "helpful source unchanged" in line)
+    assert "(`zeroshot_b`)" in unchanged
     assert "beta0 (a.pt) 0.133, beta1 (b.pt) 2: they favour the helpful source" in section
     cup = section.split("`apt_multi_cup` on halfcheetah/reward/T1")[1]
     assert "multi-source (`apt_multi`)" not in section.split("`apt_multi_cup` on")[0]

@@ -26,6 +26,13 @@ EARLY_FRAMES = 5000  # "the weights favour the helpful source within the first 5
 AUC_MEASURES = ("auc", "auc_after_frame0")
 
 
+# the helpful source's own baselines: (cell name prefix, row name)
+HELPFUL_BASELINES = (
+    ("finetune", "fine-tuning the helpful source"),
+    ("zeroshot", "the helpful source unchanged"),
+)
+
+
 def multi_source_algorithms(results: ExperimentResults, task: str) -> list[str]:
     """The cells of `task` whose runs had several sources (a ``beta0`` column)."""
     if "beta0" not in results.curves:
@@ -47,12 +54,16 @@ def cell_sources(results: ExperimentResults, task: str, algorithm: str) -> list[
     return [resolve_source(task, s).name for s in listed]
 
 
-def single_source_cells(results: ExperimentResults, task: str, sources: Sequence[str]):
-    """{source file name: the ``apt*`` cell of `task` that used it alone} (the first such)."""
+def single_source_cells(
+    results: ExperimentResults, task: str, sources: Sequence[str], prefix: str = "apt"
+):
+    """{source file name: the cell of `task` named `prefix`... that used it alone} (the first
+    such): APT-RL's (``apt``), fine-tuning's (``finetune``) or the unchanged source's
+    (``zeroshot``)."""
     singles: dict[str, str] = {}
     several = set(multi_source_algorithms(results, task))
     for algorithm in results.algorithms(task):
-        if algorithm.startswith("apt") and algorithm not in several:
+        if algorithm.startswith(prefix) and algorithm not in several:
             used = cell_sources(results, task, algorithm)
             if len(used) == 1 and used[0] in sources:
                 singles.setdefault(used[0], algorithm)
@@ -73,7 +84,8 @@ def early_weights(results: ExperimentResults, task: str, algorithm: str, sources
 def multi_source_section(results: ExperimentResults) -> list[str]:
     """The report's lines on every multi-source cell: AUC against the better single source
     (the one of higher mean AUC on that target; against each that ran, until every source's
-    has), the target's multi-source cells listed before it, and SAC, with and without the
+    has), that source fine-tuned and unchanged (where those cells ran), the target's
+    multi-source cells listed before it, and SAC, with and without the
     frame-0 evaluation (`AUC_MEASURES`), and the early weights."""
     lines: list[str] = []
     for task in results.tasks:
@@ -90,6 +102,11 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                 if complete
                 else [(f"{source} alone", cell) for source, cell in singles.items()]
             )
+            if complete:  # the helpful source fine-tuned, and unchanged
+                for prefix, name in HELPFUL_BASELINES:
+                    cell = single_source_cells(results, task, [helpful], prefix).get(helpful)
+                    if cell is not None:
+                        bases.append((name, cell))
             # a later multi-source form (CUP's choice, say) against each one listed before it
             others = [("multi-source", other) for other in several[:index]]
             rows = []

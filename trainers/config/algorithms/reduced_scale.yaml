@@ -29,6 +29,14 @@ zeroshot:                 # deterministic: every seed evaluates the same episode
   script: zeroshot
   seeds: [0]
   overrides: [eval.interval=1500]
+finetune_backward:        # fine-tuning the backward HalfCheetah source (trained on reward/T2)
+  script: finetune
+  overrides: [source=checkpoints/halfcheetah_backward_source.pt, collector.init_random_frames=0,
+              collector.learning_starts=2000, eval.interval=1500]
+zeroshot_backward:        # the backward source unchanged
+  script: zeroshot
+  seeds: [0]
+  overrides: [source=checkpoints/halfcheetah_backward_source.pt, eval.interval=1500]
 apt_beta0.5:
   script: apt
   overrides: [loss.beta=0.5, tau.mode=off, collector.init_random_frames=2000,

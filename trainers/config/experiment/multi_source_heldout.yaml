@@ -4,7 +4,9 @@
 # multi_source's: reward T1 (the backward source helps, the forward one is adversarial) and
 # damping T4 (the reverse); 15k frames, 2k warm-up, 50 updates per 50 frames, 5 eval episodes
 # every 1500 frames. The `sac` and `apt` cells are experiment apt_heldout's (same commands,
-# seeds and settings, made at an earlier commit), copied into results/multi_source_heldout/.
+# seeds and settings, made at an earlier commit), copied into results/multi_source_heldout/, and
+# so are its `finetune` and `zeroshot` cells (the forward source, the shipped one). The
+# backward source's own are run here: fine-tuning, and the source unchanged.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
   - _self_
@@ -18,3 +20,5 @@ overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false
 grid:                       # launch order: the backward source alone, then both sources
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
     algorithms: [apt_backward, apt_multi]
+  - tasks: [halfcheetah/reward/T1]       # the backward source helps here: its fine-tuning
+    algorithms: [finetune_backward, zeroshot_backward]
