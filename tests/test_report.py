@@ -254,6 +254,9 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     assert "advantage `worth`, return guard" in text
     assert "1000 source-acted warm-up frames" in text
     assert text.endswith("target actor from the source (`guarded`)")
+    config = run / "config.yaml"
+    config.write_text(config.read_text() + "source_floor: true\n")
+    assert describe_apt(tmp_path).endswith("(`guarded`), source floor")
 
 
 def test_the_multi_source_section_compares_with_the_better_single_source(tmp_path):
