@@ -85,11 +85,21 @@ def test_only_pending_seeds_make_jobs():
         ({"algorithms": {"sac": {"script": "train"}}}, "unknown script"),
         ({"seeds": [1, 1]}, "distinct"),
         ({"frames": 0}, "positive"),
+        ({"script_overrides": {"train": ["a=1"]}}, "script_overrides names"),
     ],
 )
 def test_bad_experiments_are_refused(change, message):
     with pytest.raises(ValueError, match=message):
         Experiment.from_dict({**GRID, **change})
+
+
+def test_script_overrides_come_before_each_cells_own():
+    """`script_overrides` pins a setting for every cell of one script (an experiment made
+    before a default changed); a cell that sets the key itself keeps its own."""
+    grid = {**GRID, "script_overrides": {"repaint": ["x=0", "eval.interval=5"]}}
+    algorithms = Experiment.from_dict(grid).algorithms
+    assert algorithms["ppo"].overrides == ("x=0", "eval.interval=200")
+    assert algorithms["sac"].overrides == ()
 
 
 def test_overrides_merge_by_key():

@@ -6,6 +6,8 @@ An experiment is plain data (`trainers/config/experiment/<name>.yaml`):
     frames: 15000                 # collector.total_frames of every run
     seeds: [0, 1, 2, 3, 4]
     overrides: [eval.interval=1500]          # for every run
+    script_overrides:             # for every cell of a script, before the cell's own
+      apt: [source_floor=false]
     algorithms:                   # cell name -> the script and its overrides
       sac: {script: sac, overrides: [collector.init_random_frames=2000]}
       repaint: {script: repaint, fused: false}   # one process per seed
@@ -148,11 +150,18 @@ class Experiment:
             raise ValueError(f"experiment seeds must be distinct and non-empty, got {seeds}.")
         if int(data["frames"]) <= 0:
             raise ValueError(f"experiment frames must be positive, got {data['frames']}.")
+        per_script = {
+            script: tuple(overrides or ())
+            for script, overrides in (data.get("script_overrides") or {}).items()
+        }
+        unknown = set(per_script) - set(SCRIPTS)
+        if unknown:
+            raise ValueError(f"script_overrides names {sorted(unknown)}, not among {SCRIPTS}.")
         algorithms = {
             name: Algorithm(
                 name,
                 spec["script"],
-                tuple(spec.get("overrides") or ()),
+                merge_overrides(per_script.get(spec["script"], ()), spec.get("overrides") or ()),
                 bool(spec.get("fused", True)),
                 None if spec.get("seeds") is None else tuple(int(x) for x in spec["seeds"]),
             )
@@ -175,6 +184,7 @@ class Experiment:
             "algorithms",
             "grid",
             "overrides",
+            "script_overrides",
             "description",
             "similarity",
         }

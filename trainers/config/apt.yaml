@@ -56,9 +56,10 @@ init_target: scratch      # the target actor at the first update: scratch (the p
                           # (a copy of the source actor, and of its own critic) | guarded (the
                           # source if its warm-up frames earned at least the random ones' reward
                           # per step, else scratch)
-source_floor: false       # true: put a source's best weights back after a training episode
-                          # that earned less per step than its unchanged first one (the source
-                          # update cannot leave it worse than it came) | false (the paper)
+source_floor: true        # put a source's best weights back after a training episode that
+                          # earned less per step than its unchanged first one, so the source
+                          # update cannot leave it worse than it came (design section 18)
+                          # | false (the paper: the source update unchecked)
 eval:
   interval: 2000          # frames between evaluations
 

@@ -13,6 +13,8 @@ frames: 15000
 seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+script_overrides:          # made before the source floor became the default (design 18)
+  apt: [source_floor=false]
 algorithms:                # the candidates, beside reduced_scale.yaml's sac and apt_random_warmup
   apt_sample_beta:         # a beta for each sample instead of one per step
     script: apt

@@ -15,6 +15,8 @@ frames: 15000
 seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+script_overrides:          # made before the source floor became the default (design 18)
+  apt: [source_floor=false]
 algorithms:
   apt_worth:               # beta, who acts and what is deployed, all from A_S - A_T = (1 - gamma)
     script: apt            # (V_S under the source's own critic - V_T under the target critic)

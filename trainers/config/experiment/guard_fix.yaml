@@ -13,6 +13,8 @@ frames: 15000
 seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # the seeds the default was chosen on: the fix's effect, no verdict
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+script_overrides:          # made before the source floor became the default (design 18)
+  apt: [source_floor=false]
 grid:
   - tasks: [halfcheetah/damping/T4, halfcheetah/reward/T1]
     algorithms: [apt]

@@ -21,6 +21,8 @@ frames: 15000
 seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # they choose between source_choice=all (the default) and cup
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+script_overrides:          # made before the source floor became the default (design 18)
+  apt: [source_floor=false]
 grid:                       # launch order: both sources and the backward one, then CUP
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
     algorithms: [apt_multi, apt_backward]
