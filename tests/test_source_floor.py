@@ -15,50 +15,51 @@ from aptrl_torchrl.run import Run, build_apt_loss, make_updater
 ACTION_DIMS = 6  # HalfCheetah's
 
 
-def floor_run(tmp_path) -> Run:
+def floor_run(tmp_path, sources: int = 1) -> Run:
     env = make_env(TASK, seed=0)
     torch.manual_seed(0)
-    loss, actor = build_apt_loss(env, constant_source(tmp_path / "source.pt"), SAC)
+    paths = [constant_source(tmp_path / f"source{i}.pt", 0.5 - i) for i in range(sources)]
+    loss, actor = build_apt_loss(env, paths if sources > 1 else paths[0], SAC)
     run_settings = replace(settings(0, total_frames=150), source_floor=True)
     sources = loss.source_actors
     return Run(run_settings, tmp_path / "run", loss, actor, env=env, source_actor=sources)
 
 
-def last_bias(run: Run) -> torch.Tensor:
-    """The source actor's output bias (loc, then scale): the constant source's action."""
-    params = run.loss.source_params(0).data
+def last_bias(run: Run, i: int = 0) -> torch.Tensor:
+    """Source `i`'s output bias (loc, then scale): the constant source's action."""
+    params = run.loss.source_params(i).data
     return next(v for v in params.values(True, True) if v.shape == (2 * ACTION_DIMS,))
 
 
-def first_critic_weight(run: Run, kind: str) -> torch.Tensor:
-    return next(iter(run.loss.source_params(0, kind).data.values(True, True)))
+def first_critic_weight(run: Run, kind: str, i: int = 0) -> torch.Tensor:
+    return next(iter(run.loss.source_params(i, kind).data.values(True, True)))
 
 
-def set_source(run: Run, updater, action: float, critic: float) -> None:
-    """The source's weights as training would leave them: its action, and a critic marker."""
+def set_source(run: Run, updater, action: float, critic: float, i: int = 0) -> None:
+    """Source `i`'s weights as training would leave them: its action, and a critic marker."""
     with torch.no_grad():
-        last_bias(run)[:ACTION_DIMS] = torch.atanh(torch.tensor(action))
+        last_bias(run, i)[:ACTION_DIMS] = torch.atanh(torch.tensor(action))
         for kind in ("qvalue", "target_qvalue"):
-            first_critic_weight(run, kind).fill_(critic)
+            first_critic_weight(run, kind, i).fill_(critic)
     if hasattr(updater, "fused"):  # the ensembles hold the weights between two syncs
         updater.fused.read_back()
 
 
-def episode(run: Run, rate: float) -> None:
-    """One more whole training episode of the source, earning `rate` per step."""
-    run.ledger.episodes["source"] = run.ledger.episodes.get("source", 0) + 1
-    run.ledger.episode_rates["source"] = rate
+def episode(run: Run, rate: float, actor: str = "source") -> None:
+    """One more whole training episode of `actor` (a source), earning `rate` per step."""
+    run.ledger.episodes[actor] = run.ledger.episodes.get(actor, 0) + 1
+    run.ledger.episode_rates[actor] = rate
 
 
-def source_now(run: Run, updater) -> tuple[float, float, float]:
-    """The source's action, its critic's and its delayed critic's marker, as the updater holds
+def source_now(run: Run, updater, i: int = 0) -> tuple[float, float, float]:
+    """Source `i`'s action, its critic's and its delayed critic's marker, as the updater holds
     them."""
     updater.sync()
-    action = float(torch.tanh(last_bias(run)[0]))
+    action = float(torch.tanh(last_bias(run, i)[0]))
     return (
         round(action, 4),
-        float(first_critic_weight(run, "qvalue").flatten()[0]),
-        float(first_critic_weight(run, "target_qvalue").flatten()[0]),
+        float(first_critic_weight(run, "qvalue", i).flatten()[0]),
+        float(first_critic_weight(run, "target_qvalue", i).flatten()[0]),
     )
 
 
@@ -92,6 +93,25 @@ def test_a_source_below_its_floor_gets_its_best_weights_back(tmp_path, fast):
     again.load_state_dict(floor.state_dict())
     assert (again.kept[0].floor, again.kept[0].best, again.restores) == (1.0, 2.0, 1)
     assert again.kept[0].episodes == 4
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_each_source_has_its_own_floor(tmp_path, fast):
+    """Two sources: source 1 falling below its floor gets its own best weights back; source 0,
+    with no new episode, keeps what training left it."""
+    run = floor_run(tmp_path, sources=2)
+    updater = make_updater([run], fast)
+    unchanged = source_now(run, updater, 1)  # action -0.5, its critic as loaded
+    episode(run, 1.0, "source1")
+    episode(run, -5.0, "source")  # source 0's floor: far below
+    updater.keep_sources()
+    set_source(run, updater, 0.2, critic=2.0, i=1)
+    set_source(run, updater, 0.9, critic=9.0, i=0)
+    episode(run, 0.0, "source1")  # below source 1's floor
+    updater.keep_sources()
+    assert source_now(run, updater, 1) == unchanged and unchanged[0] == -0.5
+    assert source_now(run, updater, 0) == (0.9, 9.0, 9.0)
+    assert [kept.restores for kept in run.source_floor.kept] == [0, 1]
 
 
 def test_a_floor_needs_a_source(tmp_path):
