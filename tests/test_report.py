@@ -302,7 +302,7 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     sac = next(line for line in section.splitlines() if "SAC (`sac`)" in line)
     assert "| worse |" in better and better.endswith("| better |")  # with, without frame 0
     assert "| better |" in sac and sac.endswith("| better |")
-    tuned = next(line for line in section.splitlines() if "fine-tuning the helpful" in line)
+    tuned = next(line for line in section.splitlines() if "helpful source fine-tuned" in line)
     assert "(`finetune_b`)" in tuned and tuned.endswith("| worse |")  # 200 lower throughout
     unchanged = next(line for line in section.splitlines() if "helpful source unchanged" in line)
     assert "(`zeroshot_b`)" in unchanged
@@ -316,3 +316,4 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     section = write_report(tmp_path).read_text().split("## Several sources")[1]
     assert "Single-source cells ran for `a.pt` only." in section
     assert "| a.pt alone (`apt_a`) |" in section and "not yet known to help" in section
+    assert "| a.pt fine-tuned (`finetune_a`) |" in section

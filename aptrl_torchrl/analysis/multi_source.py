@@ -26,11 +26,8 @@ EARLY_FRAMES = 5000  # "the weights favour the helpful source within the first 5
 AUC_MEASURES = ("auc", "auc_after_frame0")
 
 
-# the helpful source's own baselines: (cell name prefix, row name)
-HELPFUL_BASELINES = (
-    ("finetune", "fine-tuning the helpful source"),
-    ("zeroshot", "the helpful source unchanged"),
-)
+# a source's own baselines: (cell name prefix, what the cell did with the source)
+SOURCE_BASELINES = (("finetune", "fine-tuned"), ("zeroshot", "unchanged"))
 
 
 def multi_source_algorithms(results: ExperimentResults, task: str) -> list[str]:
@@ -102,11 +99,14 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                 if complete
                 else [(f"{source} alone", cell) for source, cell in singles.items()]
             )
-            if complete:  # the helpful source fine-tuned, and unchanged
-                for prefix, name in HELPFUL_BASELINES:
-                    cell = single_source_cells(results, task, [helpful], prefix).get(helpful)
+            # the helpful source (until it is known: each with an APT-RL cell) fine-tuned, and
+            # unchanged
+            for source in [helpful] if complete else list(singles):
+                for prefix, done in SOURCE_BASELINES:
+                    cell = single_source_cells(results, task, [source], prefix).get(source)
                     if cell is not None:
-                        bases.append((name, cell))
+                        name = "the helpful source" if complete else source
+                        bases.append((f"{name} {done}", cell))
             # a later multi-source form (CUP's choice, say) against each one listed before it
             others = [("multi-source", other) for other in several[:index]]
             rows = []
