@@ -8,15 +8,18 @@ estimate runs away it wrecks a good source within a few thousand frames: the bac
 on reward T1 fell from about 14000 to about 1000 on one seed in five, twice (docs/design.md,
 section 18). The floor bounds that damage with training data only:
 
-- the **floor** of source i is the reward per step of its first whole training episode, played
-  before any update: the unchanged source on the target task;
+- the **floor** of source i is the reward per step of its first whole training episode: with
+  a source-acted warm-up (`collector.source_frames`, the scripts' default), played before any
+  update, the unchanged source on the target task; without one, the source as it first plays
+  a whole episode after updates began;
 - after each later whole training episode of source i that earned more per step than any
   before, its weights (actor, and its own critic with that critic's delayed copy) are kept;
 - after one that earned less per step than the floor, the kept weights are put back.
 
 A source that never plays a whole training episode (the target actor acts throughout,
 `collector.behaviour="target"`) is never reviewed. The weights kept are those at the end of
-the best episode, the closest to the weights that played it that the run holds.
+the best episode, the closest to the weights that played it that the run holds; the
+optimiser's moments are not put back.
 """
 
 from __future__ import annotations
