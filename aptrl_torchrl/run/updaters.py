@@ -187,37 +187,38 @@ class _OffPolicy:
             run.ledger.acted(run.acting_name)
         return torch.tensor([run.acting_source for run in self.runs])
 
+    def edit_losses(self, edit: Callable[[], bool]) -> None:
+        """Run `edit` on the runs' torchrl losses, which hold the weights on this path; `edit`
+        says whether it changed any (the fused path then reads them back)."""
+        edit()
+
     def start_from_source(self) -> None:
         """Before the first update round: each run whose `init_target` asks for it
         (`Run.starts_from_source`) gets its source actor's weights in its target actor and,
         where the source has its own critic, that critic's (and its delayed copy's) in the
         target critic (`copy_source_into_target`)."""
-        if self.runs[0].updates:
+        if self.runs[0].updates or all(r.settings.init_target == "scratch" for r in self.runs):
             return
-        for run in self.runs:
-            if run.starts_from_source():
-                copy_source_into_target(run.loss)
+
+        def copy() -> bool:
+            copied = False
+            for run in self.runs:
+                if run.starts_from_source():
+                    copy_source_into_target(run.loss)
+                    copied = True
+            return copied
+
+        self.edit_losses(copy)
 
     def keep_sources(self) -> None:
-        """Before an update round: each run's `SourceFloor` reviews its sources
-        (`_review_sources`)."""
-        self._review_sources()
-
-    def _review_sources(
-        self, before: Callable[[], None] = lambda: None, after: Callable[[], None] = lambda: None
-    ) -> None:
-        """Each run's `SourceFloor` (`RunSettings.source_floor`)
+        """Before an update round: each run's `SourceFloor` (`RunSettings.source_floor`)
         reviews the sources' whole training episodes since the last round, keeping a source's
-        best weights and putting them back below its floor. `before` runs once ahead of any
-        review, `after` once where weights were put back (the fused path's copies between its
-        ensembles and the losses)."""
+        best weights and putting them back below its floor."""
         due = [run for run in self.runs if run.source_floor and run.source_floor.due(run.ledger)]
-        if not due:
-            return
-        before()
-        restored = [run.source_floor.review(run.ledger, run.loss) for run in due]
-        if any(restored):
-            after()
+        if due:
+            self.edit_losses(
+                lambda: any([run.source_floor.review(run.ledger, run.loss) for run in due])
+            )
 
     def source_rate_gaps(self) -> Tensor:
         """Each run's `EpisodeLedger.source_rate_gap` [K] (several sources: [S, K]), for
@@ -393,11 +394,7 @@ class FusedUpdater(_OffPolicy):
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         if self.fused.apt:
-            copying = any(run.settings.init_target != "scratch" for run in self.runs)
-            if copying and not self.runs[0].updates:  # the copy reads and writes the losses
-                self.fused.write_back()
-                self.start_from_source()
-                self.fused.read_back()
+            self.start_from_source()
             self.keep_sources()
             self.fused.source_rate_gap.copy_(self.source_rate_gaps())
         total = None
@@ -409,10 +406,12 @@ class FusedUpdater(_OffPolicy):
         mean = total / max(self.updates_per_batch, 1)
         return list(mean.unbind(0))
 
-    def keep_sources(self) -> None:
-        """`_OffPolicy.keep_sources` on the losses: the ensembles' weights are written into
-        them first, and read back where a source's were put back."""
-        self._review_sources(self.fused.write_back, self.fused.read_back)
+    def edit_losses(self, edit: Callable[[], bool]) -> None:
+        """`_OffPolicy.edit_losses`: the ensembles hold the weights, so they are written into
+        the losses first, and read back where `edit` changed them."""
+        self.fused.write_back()
+        if edit():
+            self.fused.read_back()
 
     def sync(self) -> None:
         self.fused.write_back()
