@@ -41,6 +41,20 @@ algorithms:
     - 0
     overrides:
     - eval.interval=1500
+  finetune_backward:
+    script: finetune
+    overrides:
+    - source=checkpoints/halfcheetah_backward_source.pt
+    - collector.init_random_frames=0
+    - collector.learning_starts=2000
+    - eval.interval=1500
+  zeroshot_backward:
+    script: zeroshot
+    seeds:
+    - 0
+    overrides:
+    - source=checkpoints/halfcheetah_backward_source.pt
+    - eval.interval=1500
   apt_beta0.5:
     script: apt
     overrides:
