@@ -317,3 +317,11 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     assert "Single-source cells ran for `a.pt` only." in section
     assert "| a.pt alone (`apt_a`) |" in section and "not yet known to help" in section
     assert "| a.pt fine-tuned (`finetune_a`) |" in section
+    assert "| b.pt fine-tuned (`finetune_b`) |" in section  # b's own cells, without apt_b
+    assert "| b.pt unchanged (`zeroshot_b`) |" in section
+    for cell in ("apt_a", "finetune_a", "finetune_b", "zeroshot_b", "sac"):
+        shutil.rmtree(tmp_path / task / cell)
+    section = write_report(tmp_path).read_text().split("## Several sources")[1]
+    first = section.split("`apt_multi_cup` on")[0]
+    assert "No cell to compare with has run on this target yet." in first
+    assert "| `apt_multi` minus |" not in first

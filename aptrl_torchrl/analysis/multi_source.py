@@ -81,7 +81,8 @@ def early_weights(results: ExperimentResults, task: str, algorithm: str, sources
 def multi_source_section(results: ExperimentResults) -> list[str]:
     """The report's lines on every multi-source cell: AUC against the better single source
     (the one of higher mean AUC on that target; against each that ran, until every source's
-    has), that source fine-tuned and unchanged (where those cells ran), the target's
+    has), that source fine-tuned and unchanged (until it is known: every source's fine-tuned
+    and unchanged cells; each where it ran), the target's
     multi-source cells listed before it, and SAC, with and without the
     frame-0 evaluation (`AUC_MEASURES`), and the early weights."""
     lines: list[str] = []
@@ -99,9 +100,8 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                 if complete
                 else [(f"{source} alone", cell) for source, cell in singles.items()]
             )
-            # the helpful source (until it is known: each with an APT-RL cell) fine-tuned, and
-            # unchanged
-            for source in [helpful] if complete else list(singles):
+            # the helpful source (until it is known: each source) fine-tuned, and unchanged
+            for source in [helpful] if complete else sources:
                 for prefix, done in SOURCE_BASELINES:
                     cell = single_source_cells(results, task, [source], prefix).get(source)
                     if cell is not None:
@@ -134,10 +134,16 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                     + " only."
                 ),
                 "",
-                "| `" + algorithm + "` minus | AUC difference, 95% CI | outcome "
-                "| the same after frame 0 | outcome |",
-                "|---|---|---|---|---|",
-                *rows,
+                *(
+                    [
+                        "| `" + algorithm + "` minus | AUC difference, 95% CI | outcome "
+                        "| the same after frame 0 | outcome |",
+                        "|---|---|---|---|---|",
+                        *rows,
+                    ]
+                    if rows
+                    else ["No cell to compare with has run on this target yet."]
+                ),
                 "",
                 f"Mean weights up to {EARLY_FRAMES} frames: {weights_text}: they favour {verdict}.",
                 "",
