@@ -15,12 +15,14 @@ from aptrl_torchrl.run import Run, build_apt_loss, make_updater
 ACTION_DIMS = 6  # HalfCheetah's
 
 
-def floor_run(tmp_path, sources: int = 1) -> Run:
+def floor_run(tmp_path, sources: int = 1, critic: str = "best") -> Run:
     env = make_env(TASK, seed=0)
     torch.manual_seed(0)
     paths = [constant_source(tmp_path / f"source{i}.pt", 0.5 - i) for i in range(sources)]
     loss, actor = build_apt_loss(env, paths if sources > 1 else paths[0], SAC)
-    run_settings = replace(settings(0, total_frames=150), source_floor=True)
+    run_settings = replace(
+        settings(0, total_frames=150), source_floor=True, source_floor_critic=critic
+    )
     sources = loss.source_actors
     return Run(run_settings, tmp_path / "run", loss, actor, env=env, source_actor=sources)
 
@@ -93,6 +95,32 @@ def test_a_source_below_its_floor_gets_its_best_weights_back(tmp_path, fast):
     again.load_state_dict(floor.state_dict())
     assert (again.kept[0].floor, again.kept[0].best, again.restores) == (1.0, 2.0, 1)
     assert again.kept[0].episodes == 4
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_a_trained_floor_keeps_no_untrained_critic(tmp_path, fast):
+    """``source_floor_critic="trained"``: the warm-up's unchanged source (before any update)
+    keeps its actor only, so a fall below the floor puts back the actor and leaves the critic
+    as training left it; the best episode after updates began keeps its critic too."""
+    run = floor_run(tmp_path, critic="trained")
+    updater = make_updater([run], fast)
+    episode(run, 1.0)  # the warm-up: no update yet
+    updater.keep_sources()
+    run.updates = 50
+    set_source(run, updater, -0.7, critic=7.0)
+    episode(run, 0.5)  # below the floor: the unchanged actor, the trained critic
+    updater.keep_sources()
+    assert source_now(run, updater) == (0.5, 7.0, 7.0)
+    set_source(run, updater, 0.3, critic=3.0)
+    episode(run, 2.0)  # the best, after updates: actor and critic kept
+    updater.keep_sources()
+    set_source(run, updater, -0.7, critic=9.0)
+    episode(run, 0.0)
+    updater.keep_sources()
+    assert source_now(run, updater) == (0.3, 3.0, 3.0)
+    assert run.source_floor.restores == 2
+    with pytest.raises(ValueError, match="source_floor_critic must be one of"):
+        replace(settings(0), source_floor=True, source_floor_critic="latest")
 
 
 @pytest.mark.parametrize("fast", [True, False])

@@ -171,7 +171,7 @@ class Run:
                 raise ValueError(
                     f"source_floor keeps APT-RL's source actors: {settings.algorithm} has none."
                 )
-            self.source_floor = SourceFloor(len(self.source_actors))
+            self.source_floor = SourceFloor(len(self.source_actors), settings.source_floor_critic)
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)

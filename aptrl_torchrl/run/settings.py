@@ -23,6 +23,8 @@ BEHAVIOURS = ("target", "worth", "guarded")
 DEPLOYS = ("target", "worth", "returns")
 # how APT-RL's target actor (and critic) start their updates (`RunSettings.init_target`)
 INIT_TARGETS = ("scratch", "source", "guarded")
+# which critic a source floor keeps with a source's best actor (`RunSettings.source_floor_critic`)
+FLOOR_CRITICS = ("best", "trained")
 
 
 def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:
@@ -178,7 +180,11 @@ class RunSettings:
     episode and put them back after one that earned less per step than its first, unchanged
     episode did (`SourceFloor`), so that the source update J1(psi) cannot leave a source
     worse than it came. False: the source update runs unchecked (the paper, the authors'
-    code).
+    code). `source_floor_critic`: which of the source's own critics comes back with it.
+    ``"best"``: the one of the best episode, whenever that was. ``"trained"``: the one of the
+    best episode after updates began; an actor kept before (the warm-up's unchanged source)
+    comes back alone, and its critic keeps what it learnt rather than returning to its
+    untrained start.
     """
 
     task: str
@@ -193,10 +199,12 @@ class RunSettings:
     deploy: str = "target"
     init_target: str = "scratch"
     source_floor: bool = False
+    source_floor_critic: str = "best"
 
     def __post_init__(self) -> None:
         _choice("deploy", self.deploy, DEPLOYS)
         _choice("init_target", self.init_target, INIT_TARGETS)
+        _choice("source_floor_critic", self.source_floor_critic, FLOOR_CRITICS)
         first = self.collect.first_update
         if self.updates_per_batch and self.collect.total_frames <= first:
             raise ValueError(

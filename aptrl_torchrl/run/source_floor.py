@@ -14,6 +14,9 @@ section 18). The floor bounds that damage with training data only:
   a whole episode after updates began;
 - after each later whole training episode of source i that earned more per step than any
   before, its weights (actor, and its own critic with that critic's delayed copy) are kept;
+  with ``critic="trained"`` the critic only once updates have begun: a critic kept from the
+  warm-up is the untrained one, and putting it back would have the actor follow an
+  untrained critic again;
 - after one that earned less per step than the floor, the kept weights are put back.
 
 A source that never plays a whole training episode (the target actor acts throughout,
@@ -53,8 +56,11 @@ class SourceFloor:
     copies its weights into the losses first); `review` acts on the loss and says whether it
     put weights back."""
 
-    def __init__(self, sources: int) -> None:
+    def __init__(self, sources: int, critic: str = "best") -> None:
+        if critic not in ("best", "trained"):
+            raise ValueError(f"critic must be 'best' or 'trained', got {critic!r}.")
         self.kept = [_Kept() for _ in range(sources)]
+        self.critic = critic
 
     def _new_episode(self, ledger: EpisodeLedger, i: int) -> bool:
         return ledger.episodes.get(source_actor_name(i), 0) > self.kept[i].episodes
@@ -63,14 +69,17 @@ class SourceFloor:
         """A source finished a whole training episode since the last review."""
         return any(self._new_episode(ledger, i) for i in range(len(self.kept)))
 
-    @staticmethod
-    def _kinds(loss) -> tuple[str, ...]:
-        return KINDS_WITH_OWN_CRITIC if loss.own_source_critic else ("actor",)
+    def _kinds(self, loss, updated: bool) -> tuple[str, ...]:
+        """What is kept now: the actor, and its own critic unless it is untrained and
+        ``critic="trained"``."""
+        keeps_critic = loss.own_source_critic and (updated or self.critic == "best")
+        return KINDS_WITH_OWN_CRITIC if keeps_critic else ("actor",)
 
     @torch.no_grad()
-    def review(self, ledger: EpisodeLedger, loss) -> bool:
+    def review(self, ledger: EpisodeLedger, loss, updated: bool = True) -> bool:
         """Each source's episodes since the last review against its floor and its best, on
-        `loss` (an `APTLoss`) in place; True where weights were put back."""
+        `loss` (an `APTLoss`) in place (`updated`: whether updates have begun); True where
+        weights were put back."""
         restored = False
         for i, kept in enumerate(self.kept):
             if not self._new_episode(ledger, i):
@@ -88,7 +97,7 @@ class SourceFloor:
                 kept.best = rate
                 kept.weights = {
                     kind: loss.source_params(i, kind).data.clone().to_dict()
-                    for kind in self._kinds(loss)
+                    for kind in self._kinds(loss, updated)
                 }
         return restored
 

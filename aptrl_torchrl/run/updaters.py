@@ -217,7 +217,9 @@ class _OffPolicy:
         due = [run for run in self.runs if run.source_floor and run.source_floor.due(run.ledger)]
         if due:
             self.edit_losses(
-                lambda: any([run.source_floor.review(run.ledger, run.loss) for run in due])
+                lambda: any(
+                    [run.source_floor.review(run.ledger, run.loss, run.updates > 0) for run in due]
+                )
             )
 
     def source_rate_gaps(self) -> Tensor:

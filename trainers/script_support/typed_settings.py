@@ -116,7 +116,8 @@ def run_settings(
     actor_choice: bool = False,
 ) -> RunSettings:
     """The off-policy scripts' `RunSettings` for one seed; `actor_choice`: an APT-RL run, which
-    takes `collector.behaviour`, `deploy`, `init_target` and `source_floor` (its scratch
+    takes `collector.behaviour`, `deploy`, `init_target` and `source_floor` (with
+    `source_floor_critic`; its scratch
     sibling keeps the target actor, from scratch)."""
     optim = cfg.optim
     behaviour = cfg.collector.get("behaviour", "target") if actor_choice else "target"
@@ -149,6 +150,7 @@ def run_settings(
         deploy=cfg.get("deploy", "target") if actor_choice else "target",
         init_target=cfg.get("init_target", "scratch") if actor_choice else "scratch",
         source_floor=bool(cfg.get("source_floor", False)) if actor_choice else False,
+        source_floor_critic=cfg.get("source_floor_critic", "best"),
     )
 
 
