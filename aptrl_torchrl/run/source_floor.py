@@ -35,6 +35,7 @@ import torch
 from tensordict import TensorDict
 
 from .episodes import EpisodeLedger, source_actor_name
+from .settings import FLOOR_CRITICS, _choice
 
 KINDS_WITH_OWN_CRITIC = ("actor", "qvalue", "target_qvalue")
 
@@ -57,8 +58,7 @@ class SourceFloor:
     put weights back."""
 
     def __init__(self, sources: int, critic: str = "best") -> None:
-        if critic not in ("best", "trained"):
-            raise ValueError(f"critic must be 'best' or 'trained', got {critic!r}.")
+        _choice("critic", critic, FLOOR_CRITICS)
         self.kept = [_Kept() for _ in range(sources)]
         self.critic = critic
 
