@@ -115,6 +115,16 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                 if None not in cells:
                     text = " | ".join(f"{e.format()} | {outcome(e)}" for e in cells)
                     rows.append(f"| {name} (`{base}`) | {text} |")
+            table = (
+                [
+                    f"| `{algorithm}` minus | AUC difference, 95% CI | outcome "
+                    "| the same after frame 0 | outcome |",
+                    "|---|---|---|---|---|",
+                    *rows,
+                ]
+                if rows
+                else ["No cell to compare with has run on this target yet."]
+            )
             favoured = int(np.nanargmax(weights)) if not np.isnan(weights).all() else None
             pairs = enumerate(zip(sources, weights, strict=True))
             weights_text = ", ".join(f"beta{i} ({s}) {w:.3g}" for i, (s, w) in pairs)
@@ -134,16 +144,7 @@ def multi_source_section(results: ExperimentResults) -> list[str]:
                     + " only."
                 ),
                 "",
-                *(
-                    [
-                        "| `" + algorithm + "` minus | AUC difference, 95% CI | outcome "
-                        "| the same after frame 0 | outcome |",
-                        "|---|---|---|---|---|",
-                        *rows,
-                    ]
-                    if rows
-                    else ["No cell to compare with has run on this target yet."]
-                ),
+                *table,
                 "",
                 f"Mean weights up to {EARLY_FRAMES} frames: {weights_text}: they favour {verdict}.",
                 "",
