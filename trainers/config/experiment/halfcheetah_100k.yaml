@@ -14,6 +14,8 @@ seeds: [200, 201, 202, 203, 204]
 seeds_role: held-out       # they chose nothing
 overrides: [eval.episodes=5, eval.interval=5000, wandb.mode=disabled, logger=csv,
             progress_bar=false]
+script_overrides:          # its apt damping T1 cell ran before `trained` became the floor's
+  apt: [source_floor_critic=best]   # critic default (design 19): every apt cell stays alike
 algorithms:                # reduced_scale.yaml's commands with evaluations every 5k frames
   sac:
     script: sac
@@ -31,10 +33,14 @@ algorithms:                # reduced_scale.yaml's commands with evaluations ever
   apt_paper:
     script: apt
     overrides: [preset=paper, tau.mode=off, collector.init_random_frames=2000]
-grid:                      # launch order: the cells that need no APT-RL default first
+grid:                      # launch order: the cells that need no APT-RL default first, then
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1]
-    algorithms: [sac, finetune]
+    algorithms: [sac, finetune]  # the default's cells (the claims), then the presets'
+  - tasks: [halfcheetah/damping/T1]
+    algorithms: [apt, apt_authors]
+  - tasks: [halfcheetah/damping/T4, halfcheetah/reward/T1]
+    algorithms: [apt]
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1]
-    algorithms: [apt, apt_authors, apt_paper]
+    algorithms: [apt_authors, apt_paper]
   - tasks: [halfcheetah/damping/T2]
     algorithms: [sac, finetune, apt, apt_authors, apt_paper]
