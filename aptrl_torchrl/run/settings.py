@@ -181,10 +181,10 @@ class RunSettings:
     episode did (`SourceFloor`), so that the source update J1(psi) cannot leave a source
     worse than it came. False: the source update runs unchecked (the paper, the authors'
     code). `source_floor_critic`: which of the source's own critics comes back with it.
-    ``"best"``: the one of the best episode, whenever that was. ``"trained"``: the one of the
-    best episode after updates began; an actor kept before (the warm-up's unchanged source)
-    comes back alone, and its critic keeps what it learnt rather than returning to its
-    untrained start.
+    ``"trained"`` (default, design section 19): the one of the best episode after updates
+    began; an actor kept before (the warm-up's unchanged source) comes back alone, and its
+    critic keeps what it learnt rather than returning to its untrained start. ``"best"``
+    (the floor's first form): the one of the best episode, whenever that was.
     """
 
     task: str
@@ -199,7 +199,7 @@ class RunSettings:
     deploy: str = "target"
     init_target: str = "scratch"
     source_floor: bool = False
-    source_floor_critic: str = "best"
+    source_floor_critic: str = "trained"
 
     def __post_init__(self) -> None:
         _choice("deploy", self.deploy, DEPLOYS)

@@ -57,7 +57,7 @@ class SourceFloor:
     copies its weights into the losses first); `review` acts on the loss and says whether it
     put weights back."""
 
-    def __init__(self, sources: int, critic: str = "best") -> None:
+    def __init__(self, sources: int, critic: str = "trained") -> None:
         _choice("critic", critic, FLOOR_CRITICS)
         self.kept = [_Kept() for _ in range(sources)]
         self.critic = critic

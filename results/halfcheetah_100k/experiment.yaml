@@ -135,6 +135,9 @@ overrides:
 - wandb.mode=disabled
 - logger=csv
 - progress_bar=false
+script_overrides:
+  apt:
+  - source_floor_critic=best
 grid:
 - tasks:
   - halfcheetah/damping/T1
@@ -145,10 +148,19 @@ grid:
   - finetune
 - tasks:
   - halfcheetah/damping/T1
+  algorithms:
+  - apt
+  - apt_authors
+- tasks:
   - halfcheetah/damping/T4
   - halfcheetah/reward/T1
   algorithms:
   - apt
+- tasks:
+  - halfcheetah/damping/T1
+  - halfcheetah/damping/T4
+  - halfcheetah/reward/T1
+  algorithms:
   - apt_authors
   - apt_paper
 - tasks:

@@ -60,10 +60,10 @@ source_floor: true        # put a source's best weights back after a training ep
                           # earned less per step than its unchanged first one, so the source
                           # update cannot leave it worse than it came (design section 18)
                           # | false (the paper: the source update unchecked)
-source_floor_critic: best # the source critic that comes back with its best actor: best (that
-                          # episode's, even the untrained one of the warm-up) | trained (the
-                          # best episode's after updates began; before, the actor comes back
-                          # alone and its critic keeps what it learnt)
+source_floor_critic: trained # the source critic that comes back with its best actor: trained
+                          # (the best episode's after updates began; before, the actor comes
+                          # back alone and its critic keeps what it learnt; design section 19)
+                          # | best (that episode's, even the untrained one of the warm-up)
 eval:
   interval: 2000          # frames between evaluations
 

@@ -150,6 +150,7 @@ def run_settings(
         deploy=cfg.get("deploy", "target") if actor_choice else "target",
         init_target=cfg.get("init_target", "scratch") if actor_choice else "scratch",
         source_floor=bool(cfg.get("source_floor", False)) if actor_choice else False,
+        # a config saved before the option existed ran the floor's first form
         source_floor_critic=cfg.get("source_floor_critic", "best"),
     )
 
