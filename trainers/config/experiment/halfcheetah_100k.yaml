@@ -26,6 +26,10 @@ algorithms:                # reduced_scale.yaml's commands with evaluations ever
   finetune:
     script: finetune
     overrides: [collector.init_random_frames=0, collector.learning_starts=2000]
+  zeroshot:                # the source unchanged: deterministic, one seed evaluates for all
+    script: zeroshot
+    seeds: [0]
+    overrides: [eval.interval=5000]
   apt_authors:
     script: apt
     overrides: [preset=authors, tau.mode=off, collector.init_random_frames=2000,
@@ -38,9 +42,12 @@ grid:                      # launch order: the cells that need no APT-RL default
     algorithms: [sac, finetune]  # the default's cells (the claims), then the presets'
   - tasks: [halfcheetah/damping/T1]
     algorithms: [apt, apt_authors]
+  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1,
+            halfcheetah/damping/T2]
+    algorithms: [zeroshot]
   - tasks: [halfcheetah/damping/T4, halfcheetah/reward/T1]
     algorithms: [apt]
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1]
     algorithms: [apt_authors, apt_paper]
   - tasks: [halfcheetah/damping/T2]
-    algorithms: [sac, finetune, apt, apt_authors, apt_paper]
+    algorithms: [sac, finetune, apt, apt_authors, apt_paper, zeroshot]
