@@ -40,7 +40,7 @@ algorithms:
     seeds:
     - 0
     overrides:
-    - eval.interval=1500
+    - eval.interval=5000
   finetune_backward:
     script: finetune
     overrides:
@@ -152,6 +152,13 @@ grid:
   - apt
   - apt_authors
 - tasks:
+  - halfcheetah/damping/T1
+  - halfcheetah/damping/T4
+  - halfcheetah/reward/T1
+  - halfcheetah/damping/T2
+  algorithms:
+  - zeroshot
+- tasks:
   - halfcheetah/damping/T4
   - halfcheetah/reward/T1
   algorithms:
@@ -171,3 +178,4 @@ grid:
   - apt
   - apt_authors
   - apt_paper
+  - zeroshot
