@@ -42,8 +42,7 @@ grid:                      # launch order: the cells that need no APT-RL default
     algorithms: [sac, finetune]  # the default's cells (the claims), then the presets'
   - tasks: [halfcheetah/damping/T1]
     algorithms: [apt, apt_authors]
-  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1,
-            halfcheetah/damping/T2]
+  - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1]
     algorithms: [zeroshot]
   - tasks: [halfcheetah/damping/T4, halfcheetah/reward/T1]
     algorithms: [apt]
