@@ -256,7 +256,9 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     assert text.endswith("target actor from the source (`guarded`)")
     config = run / "config.yaml"
     config.write_text(config.read_text() + "source_floor: true\n")
-    assert describe_apt(tmp_path).endswith("(`guarded`), source floor")
+    assert describe_apt(tmp_path).endswith("(`guarded`), source floor (critic `best`)")
+    config.write_text(config.read_text() + "source_floor_critic: trained\n")
+    assert describe_apt(tmp_path).endswith("source floor (critic `trained`)")
 
 
 def test_the_multi_source_section_compares_with_the_better_single_source(tmp_path):

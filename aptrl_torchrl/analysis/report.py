@@ -211,8 +211,8 @@ def seeds_note(folder: Path) -> list[str]:
 
 def describe_apt(folder: Path) -> str:
     """How the `apt` cells ran, from one run's `config.yaml`: the advantage form, who acted
-    and what was deployed, the source floor (keys a run of an older default lacks are the
-    paper's)."""
+    and what was deployed, the source floor and the critic it keeps (keys a run of an older
+    default lacks are the paper's, and the floor's first critic choice)."""
     configs = sorted(folder.glob("*/*/*/apt/seed*/config.yaml"))
     if not configs:
         return "none ran"
@@ -229,7 +229,11 @@ def describe_apt(folder: Path) -> str:
         f"behaviour `{collector.get('behaviour', 'target')}`, deployed "
         f"`{cfg.get('deploy', 'target')}`"
         + ("" if init == "scratch" else f", target actor from the source (`{init}`)")
-        + (", source floor" if cfg.get("source_floor") else "")
+        + (
+            f", source floor (critic `{cfg.get('source_floor_critic', 'best')}`)"
+            if cfg.get("source_floor")
+            else ""
+        )
     )
 
 

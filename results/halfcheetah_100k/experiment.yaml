@@ -155,7 +155,6 @@ grid:
   - halfcheetah/damping/T1
   - halfcheetah/damping/T4
   - halfcheetah/reward/T1
-  - halfcheetah/damping/T2
   algorithms:
   - zeroshot
 - tasks:
