@@ -122,6 +122,14 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
+  apt_backward_best:
+    script: apt
+    overrides:
+    - source=checkpoints/halfcheetah_backward_source.pt
+    - source_floor_critic=best
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
 name: floor_trained_fresh
 description: The default (trained floor critic) and multi-source APT-RL against each
   single source, the helpful source fine-tuned and unchanged, and SAC on fresh seeds
@@ -154,3 +162,4 @@ grid:
   - apt_backward
   - finetune_backward
   - sac
+  - apt_backward_best

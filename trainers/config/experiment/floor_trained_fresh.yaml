@@ -16,8 +16,13 @@ frames: 15000
 seeds: [400, 401, 402, 403, 404]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+algorithms:
+  apt_backward_best:       # apt_backward with the floor's first critic choice, for the
+    script: apt            # reward T1 cell that trailed fine-tuning with `trained`
+    overrides: [source=checkpoints/halfcheetah_backward_source.pt, source_floor_critic=best,
+                tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
 grid:                       # launch order: damping T4's cells, then reward T1's
   - tasks: [halfcheetah/damping/T4]
     algorithms: [apt_multi, apt, finetune, sac]
   - tasks: [halfcheetah/reward/T1]
-    algorithms: [apt_multi, apt_backward, finetune_backward, sac]
+    algorithms: [apt_multi, apt_backward, finetune_backward, sac, apt_backward_best]
