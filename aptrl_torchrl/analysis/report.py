@@ -33,6 +33,7 @@ from aptrl_torchrl.analysis.statistics import (
     performance_profiles,
 )
 from aptrl_torchrl.checkpoint import read_checkpoint, resolve_source
+from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION
 
 MIN_SEEDS_FOR_CI = 5
 MAIN = ["sac", "apt", "apt_authors", "finetune", "zeroshot"]
@@ -230,7 +231,8 @@ def describe_apt(folder: Path) -> str:
         f"`{cfg.get('deploy', 'target')}`"
         + ("" if init == "scratch" else f", target actor from the source (`{init}`)")
         + (
-            f", source floor (critic `{cfg.get('source_floor_critic', 'best')}`)"
+            f", source floor (critic "
+            f"`{cfg.get('source_floor_critic', FLOOR_CRITIC_BEFORE_OPTION)}`)"
             if cfg.get("source_floor")
             else ""
         )

@@ -25,6 +25,8 @@ DEPLOYS = ("target", "worth", "returns")
 INIT_TARGETS = ("scratch", "source", "guarded")
 # which critic a source floor keeps with a source's best actor (`RunSettings.source_floor_critic`)
 FLOOR_CRITICS = ("best", "trained")
+# what a config saved before `source_floor_critic` existed ran: the floor's first form
+FLOOR_CRITIC_BEFORE_OPTION = "best"
 
 
 def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:

@@ -22,6 +22,7 @@ from aptrl_torchrl.run import (
     SACSettings,
 )
 from aptrl_torchrl.run.loggers import BACKENDS
+from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION
 from aptrl_torchrl.tasks import get_task, register_tasks
 
 # APTLoss options under `loss:` (trainers/config/apt.yaml)
@@ -150,8 +151,7 @@ def run_settings(
         deploy=cfg.get("deploy", "target") if actor_choice else "target",
         init_target=cfg.get("init_target", "scratch") if actor_choice else "scratch",
         source_floor=bool(cfg.get("source_floor", False)) if actor_choice else False,
-        # a config saved before the option existed ran the floor's first form
-        source_floor_critic=cfg.get("source_floor_critic", "best"),
+        source_floor_critic=cfg.get("source_floor_critic", FLOOR_CRITIC_BEFORE_OPTION),
     )
 
 
