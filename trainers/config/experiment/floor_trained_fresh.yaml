@@ -11,7 +11,7 @@ defaults:
   - _self_
 
 name: floor_trained_fresh
-description: The default (trained floor critic) and multi-source APT-RL against each single source, the helpful source fine-tuned and unchanged, and SAC on fresh seeds 400-404, damping T4 (reward T1 next), 15k frames
+description: The default (trained floor critic) and multi-source APT-RL against each single source, the helpful source fine-tuned and unchanged, and SAC on fresh seeds 400-404, damping T4 and reward T1, 15k frames
 frames: 15000
 seeds: [400, 401, 402, 403, 404]
 seeds_role: held-out       # they chose nothing: the verdicts

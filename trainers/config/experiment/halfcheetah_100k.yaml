@@ -37,9 +37,11 @@ algorithms:                # reduced_scale.yaml's commands with evaluations ever
   apt_paper:
     script: apt
     overrides: [preset=paper, tau.mode=off, collector.init_random_frames=2000]
-grid:                      # launch order: the cells that need no APT-RL default first, then
+# launch order: the cells that need no APT-RL default first, then the default's cells (the
+# claims), then the presets'
+grid:
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1]
-    algorithms: [sac, finetune]  # the default's cells (the claims), then the presets'
+    algorithms: [sac, finetune]
   - tasks: [halfcheetah/damping/T1]
     algorithms: [apt, apt_authors]
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1]
