@@ -267,6 +267,7 @@ GROUPS = (
     "source_actor_network_params",
     "source_qvalue_network_params",
     "log_alpha",
+    "source_log_alpha",
 )
 OWNERS = {
     "loss_actor": {"actor_network_params"},
@@ -275,6 +276,7 @@ OWNERS = {
     "loss_alpha": {"log_alpha"},
     "loss_source_actor": {"source_actor_network_params"},
     "loss_source_qvalue": {"source_qvalue_network_params"},
+    "loss_source_alpha": {"source_log_alpha"},
 }
 
 
@@ -290,14 +292,17 @@ def grads_by_group(loss: APTLoss) -> set[str]:
     return reached
 
 
-@pytest.mark.parametrize("source_critic", ["shared", "own"])
-def test_each_loss_term_reaches_only_its_parameters(source_critic):
-    options = {"alpha_init": 0.5, "source_critic": source_critic}
+@pytest.mark.parametrize(
+    "source_critic,source_alpha", [("shared", "shared"), ("own", "shared"), ("own", "own")]
+)
+def test_each_loss_term_reaches_only_its_parameters(source_critic, source_alpha):
+    options = {"alpha_init": 0.5, "source_critic": source_critic, "source_alpha": source_alpha}
     if source_critic == "own":
         options.update(source_critic="own", source_qvalue_network=small_critic(4))
     loss = APTLoss(small_actor(0), small_critic(1), small_actor(2), **options)
     loss.make_value_estimator(gamma=0.99)
     expected = set(OWNERS) - ({"loss_source_qvalue"} if source_critic == "shared" else set())
+    expected -= {"loss_source_alpha"} if source_alpha == "shared" else set()
     batch = random_batch(32)
     for key in expected:
         loss.zero_grad(set_to_none=True)
@@ -376,6 +381,8 @@ def test_set_keys_reaches_both_actors():
         {"beta_max": 0.0},
         {"source_critic": "own"},
         {"advantage": "worth", "source_critic": "shared"},
+        {"source_alpha": "target"},
+        {"source_alpha": "own", "sync_source": False},
     ],
 )
 def test_bad_options_raise(options):
@@ -513,3 +520,77 @@ def test_several_sources_need_one_critic_each():
             [small_actor(2), small_actor(3)],
             source_qvalue_network=[small_critic(4)],
         )
+
+
+# -- the source's temperature --------------------------------------------------------------
+def source_update_terms(loss: APTLoss, batch) -> dict[str, torch.Tensor]:
+    torch.manual_seed(0)
+    out = loss(batch.clone())
+    return {k: out[k].detach() for k in ("loss_source_actor", "loss_source_qvalue")}
+
+
+@pytest.mark.parametrize("source_alpha", ["shared", "own"])
+def test_the_source_update_follows_its_own_temperature(source_alpha):
+    """J1(psi) and the source critic's loss are the same for both forms while the two
+    temperatures agree; moving the target actor's alpha moves them only with "shared",
+    moving the source's own only with "own"."""
+    batch = random_batch(32)
+
+    def loss_with(**options) -> APTLoss:
+        loss = APTLoss(
+            small_actor(0),
+            small_critic(1),
+            small_actor(2),
+            source_qvalue_network=small_critic(4),
+            alpha_init=0.5,
+            **options,
+        )
+        loss.make_value_estimator(gamma=0.99)
+        return loss
+
+    loss, shared = loss_with(source_alpha=source_alpha), loss_with()
+    start = source_update_terms(loss, batch)
+    for key, value in source_update_terms(shared, batch).items():
+        torch.testing.assert_close(start[key], value, rtol=0, atol=0, msg=key)
+    with torch.no_grad():
+        loss.log_alpha.fill_(math.log(5.0))
+    moved = source_update_terms(loss, batch)
+    for key in start:
+        assert torch.equal(moved[key], start[key]) == (source_alpha == "own"), key
+    if source_alpha == "own":
+        with torch.no_grad():
+            loss.source_log_alpha.fill_(math.log(5.0))
+        moved = source_update_terms(loss, batch)
+        assert all(not torch.equal(moved[key], start[key]) for key in start)
+
+
+def test_the_source_temperature_loss_tracks_the_source_entropy():
+    """`loss_source_alpha` is SAC's temperature loss on the source's own draws: its gradient
+    in log alpha_S is -(E[log mu(a|s)] + target entropy), as `loss_alpha`'s is for pi."""
+    loss = APTLoss(
+        small_actor(0),
+        small_critic(1),
+        small_actor(2),
+        source_qvalue_network=small_critic(4),
+        source_alpha="own",
+    )
+    loss.make_value_estimator(gamma=0.99)
+    batch = random_batch(64)
+    torch.manual_seed(0)
+    out = loss(batch.clone())
+    out["loss_source_alpha"].backward()
+    torch.manual_seed(0)
+    with torch.no_grad():  # the same draws: bootstrap of pi, a_pi, then a_mu
+        loss._critic_loss(
+            batch.clone(),
+            loss.actor_network,
+            loss.actor_network_params,
+            loss.qvalue_network_params,
+            loss.target_qvalue_network_params,
+            loss._vmap_qnetworkN0,
+        )
+        loss._sample(loss.actor_network, loss.actor_network_params, batch)
+        mu = loss._sample(loss.source_actors[0], loss.source_params(0), batch)
+    expected = -(mu.log_prob.mean() + loss.target_entropy)
+    torch.testing.assert_close(loss.source_log_alpha.grad, expected.reshape(1))
+    torch.testing.assert_close(out["source_alpha"], loss.source_log_alpha.detach().exp()[0])

@@ -93,6 +93,8 @@ def make_loss(
             for p in params.values(True, True):
                 p.add_(0.05 * torch.randn_like(p))
         loss.log_alpha.fill_(-0.7)
+        if getattr(loss, "source_alpha", "shared") == "own":  # unlike the target actor's
+            loss.source_log_alpha.copy_(torch.linspace(-1.2, -0.4, loss.num_sources))
     return loss
 
 
@@ -139,6 +141,9 @@ OPTIONS = [
     {"source_hidden": (8, 8, 8)},  # a source checkpoint with other widths than the target
     {"source_hidden": (8, 8, 8), "source_critic": "shared"},
     {"min_alpha": 0.6, "max_alpha": 0.9},  # log alpha starts at -0.7: clamped up
+    {"source_alpha": "own"},
+    {"source_alpha": "own", "advantage": "worth", "return_guard": True},
+    {"source_alpha": "own", "fixed_alpha": True},
 ]
 
 
@@ -153,6 +158,7 @@ def test_fused_equals_apt_loss(options):
     fused_out = fused(batch.unsqueeze(0), noise=[d.unsqueeze(0) for d in draws])
     keys = [*LOSS_KEYS, *APT_KEYS] + (["loss_source_actor"] if loss.sync_source else [])
     keys += ["loss_source_qvalue"] if loss.own_source_critic else []
+    keys += ["loss_source_alpha", "source_alpha"] if loss.source_alpha == "own" else []
     assert set(k for k in fused_out.keys() if k.startswith("loss_")) == set(
         k for k in out.keys() if k.startswith("loss_")
     )
@@ -176,6 +182,7 @@ MULTI_SOURCE_OPTIONS = [
     {"beta_grad": True, "beta_reduction": "sample"},
     {"sync_source": False, "beta": 0.5},
     {"source_hidden": (8, 8, 8)},
+    {"source_alpha": "own"},
 ]
 
 
@@ -259,7 +266,8 @@ def test_each_runs_return_guard_caps_only_its_own_beta():
     assert singles[1]["beta"].max() <= math.exp(-3.0) + 1e-6
 
 
-def test_a_sequential_step_is_the_eager_sequential_step():
+@pytest.mark.parametrize("source_alpha", ["shared", "own"])
+def test_a_sequential_step_is_the_eager_sequential_step(source_alpha):
     """`update_order="sequential"`: one Adam step per stage, each stage computed after the
     previous ones; the fused step gives the torchrl loss's weights (same noise per stage), its
     first stage (the source critic) moves as in a parallel step, its last (the target actor,
@@ -268,7 +276,8 @@ def test_a_sequential_step_is_the_eager_sequential_step():
 
     batch = random_batch(32, seed=4)
     eager_loss, fused_loss, parallel_loss = (
-        make_loss("apt", update_order=order) for order in ("sequential", "sequential", "parallel")
+        make_loss("apt", update_order=order, source_alpha=source_alpha)
+        for order in ("sequential", "sequential", "parallel")
     )
     optimizer = torch.optim.Adam(eager_loss.parameters(), lr=1e-3)
     stages: list[list[torch.Tensor]] = []

@@ -28,6 +28,10 @@ option                 default                             alternatives
                        critic, trained on target data       target critic (the paper's text)
                        (authors' code; measured: keeps      wipes out the source, see below
                        the source alive)
+``source_alpha``       ``"shared"``: J1(psi) and the        ``"own"``: each source its own
+                       source critic at the target          temperature, tuned to its own
+                       actor's alpha (eq. `eq:sac_loss`     entropy (SAC on the source, as
+                       has one alpha)                       fine-tuning runs it)
 =====================  ==================================  ==================================
 
 Why the default source critic is the source's own: with ``source_critic="shared"``, J1(psi)
@@ -72,13 +76,14 @@ DIAGNOSTICS = (
 # with several sources, each source's own columns too: beta0, advantage_source0, ...
 SOURCE_DIAGNOSTICS = ("beta", "advantage_source", "q_gap", "cross_entropy")
 SOURCE_CRITICS = ("shared", "own")
+SOURCE_ALPHAS = ("shared", "own")
 UPDATE_ORDERS = ("parallel", "sequential")
 # `update_order="sequential"`, the authors' code: one optimiser step per stage, each stage's
 # losses computed after the previous stages' steps (the source critic, the source actor, the
 # target critic, then the target actor against the updated source and critic)
 SEQUENTIAL_STAGES = (
     ("loss_source_qvalue",),
-    ("loss_source_actor",),
+    ("loss_source_actor", "loss_source_alpha"),
     ("loss_qvalue",),
     ("loss_actor", "loss_transfer", "loss_alpha"),
 )
@@ -150,8 +155,14 @@ class APTLoss(SACLoss):
             gradient of beta * J2 flows through beta (through A_T) into phi, as in the
             authors' code; the advantages then use their own draws of a_pi and a_mu,
             independent of J2's, as each policy call of the authors' code draws anew.
-        sync_source: train mu_psi with J1(psi) (`loss_source_actor`) on the target batch,
-            with SAC's temperature alpha of the target actor.
+        sync_source: train mu_psi with J1(psi) (`loss_source_actor`) on the target batch.
+        source_alpha: the temperature of J1(psi) and of the source's own critic loss.
+            ``"shared"``: SAC's alpha of the target actor, tuned to the target actor's
+            entropy (the paper's J1, eq. `eq:sac_loss`, has one alpha). ``"own"``: each
+            source's own `source_log_alpha`, starting at ``alpha_init`` and tuned to that
+            source's entropy (`loss_source_alpha`): J1(psi) is then SAC on the source, as
+            fine-tuning runs it. Needs ``sync_source``. The advantages keep the target
+            actor's alpha.
         source_critic: ``"own"`` (default): J1(psi) uses the source's own twin critic
             (`source_qvalue_network`, its weights loaded into `source_qvalue_network_params`
             and `target_source_qvalue_network_params`), trained with SAC's critic loss on
@@ -186,7 +197,9 @@ class APTLoss(SACLoss):
 
     The forward returns ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
     ``entropy`` (SAC's), ``loss_transfer`` (beta * J2), ``loss_source_actor`` (J1(psi), when
-    ``sync_source``), ``loss_source_qvalue`` (the source's own critic) and the detached
+    ``sync_source``), ``loss_source_qvalue`` (the source's own critic), with
+    ``source_alpha="own"`` ``loss_source_alpha`` and ``source_alpha`` (the sources' mean
+    temperature), and the detached
     diagnostics ``beta``, ``advantage_source``, ``advantage_target``, ``q_gap`` and
     ``log_prob_gap`` (`functional.advantage_parts`, on the actor loss's draws) and
     ``cross_entropy`` (J2). Random draws, in order: the bootstrap action of pi, a_pi, a_mu,
@@ -224,6 +237,7 @@ class APTLoss(SACLoss):
         beta_max: float = 100.0,
         beta_grad: bool = False,
         sync_source: bool = True,
+        source_alpha: str = "shared",
         source_critic: str = "own",
         source_qvalue_network: TensorDictModule | list[TensorDictModule] | None = None,
         source_qvalue_params: TensorDictBase | list[TensorDictBase | None] | None = None,
@@ -245,6 +259,12 @@ class APTLoss(SACLoss):
         _check_choice("j2", j2, F.J2_FORMS)
         _check_choice("beta_reduction", beta_reduction, F.BETA_REDUCTIONS)
         _check_choice("source_critic", source_critic, SOURCE_CRITICS)
+        _check_choice("source_alpha", source_alpha, SOURCE_ALPHAS)
+        if source_alpha == "own" and not sync_source:
+            raise ValueError(
+                "source_alpha='own' tunes the temperature of the source update: it needs "
+                "sync_source=True."
+            )
         _check_choice("update_order", update_order, UPDATE_ORDERS)
         _check_choice("source_choice", source_choice, F.SOURCE_CHOICES)
         if not beta_max > 0:
@@ -288,6 +308,13 @@ class APTLoss(SACLoss):
         self.source_update_start = int(source_update_start)
         self.register_buffer("num_updates", torch.zeros((), dtype=torch.long))
         self.num_sources = len(sources)
+        self.source_alpha = source_alpha
+        if source_alpha == "own":  # one per source, from alpha_init, trained like log_alpha
+            start = self.log_alpha.detach().clone().expand(self.num_sources).clone()
+            if self.log_alpha.requires_grad:
+                self.source_log_alpha = torch.nn.Parameter(start)
+            else:
+                self.register_buffer("source_log_alpha", start)
         # `return_guard`: each source's measured reward-rate gap (its updater sets it); one
         # source: a scalar
         shape = () if self.num_sources == 1 else (self.num_sources,)
@@ -341,7 +368,11 @@ class APTLoss(SACLoss):
                 keys.append("loss_source_actor")
             if self.own_source_critic:
                 keys.append("loss_source_qvalue")
-            self._out_keys = keys + ["alpha", "entropy", *self.diagnostics]
+            extra = []
+            if self.source_alpha == "own":
+                keys.append("loss_source_alpha")
+                extra.append("source_alpha")
+            self._out_keys = keys + ["alpha", "entropy", *extra, *self.diagnostics]
         return self._out_keys
 
     @property
@@ -389,15 +420,19 @@ class APTLoss(SACLoss):
             action, log_prob = compute_rsample_log_prob(dist)
         return _Draw(action, log_prob, dist.root_dist.loc, dist.root_dist.scale, *_action_box(dist))
 
-    def _critic_loss(self, tensordict, actor, actor_params, params, target_params, vmap_fn):
+    def _critic_loss(
+        self, tensordict, actor, actor_params, params, target_params, vmap_fn, alpha=None
+    ):
         """SAC's critic loss (`functional.twin_critic_loss`) with the value estimator's
-        target, bootstrapped with `actor`'s next action and the target critic; and |TD error|."""
+        target, bootstrapped with `actor`'s next action and the target critic, at temperature
+        `alpha` (None: the target actor's); and |TD error|."""
         with torch.no_grad():
             next_td = tensordict.get("next").copy()
             draw = self._sample(actor, actor_params, next_td)
             next_q = self._min_q(next_td, draw.action, target_params, vmap_fn)
             td = tensordict.clone(False)
-            next_value = F.soft_state_value(next_q, draw.log_prob, self._alpha)
+            alpha = self._alpha if alpha is None else alpha
+            next_value = F.soft_state_value(next_q, draw.log_prob, alpha)
             td.set(("next", self.value_estimator.tensor_keys.value), next_value.unsqueeze(-1))
             target = self.value_estimator.value_estimate(td).squeeze(-1)
         pred = self._twin_q(tensordict, None, params, vmap_fn)
@@ -441,6 +476,15 @@ class APTLoss(SACLoss):
                 for i, actor in enumerate(self.source_actors)
             ]
 
+    @property
+    def _source_alphas(self) -> Tensor:
+        """The temperature of each source's update [S], detached (`source_alpha`)."""
+        if self.source_alpha == "shared":
+            return self._alpha.expand(self.num_sources)
+        if self.min_log_alpha is not None or self.max_log_alpha is not None:
+            self.source_log_alpha.data.clamp_(self.min_log_alpha, self.max_log_alpha)
+        return self.source_log_alpha.detach().exp()
+
     # -- forward --------------------------------------------------------------------------
     def count_update(self) -> None:
         """One more update on the delayed source update's clock (`num_updates`)."""
@@ -470,6 +514,7 @@ class APTLoss(SACLoss):
                 self.log_alpha, pi.log_prob, self.target_entropy
             ).mean(),
         }
+        source_alphas = self._source_alphas  # [S]
         q_mu_own = None
         if self.own_source_critic:
             q_mu_own = torch.stack([self._own_q_mu(tensordict, mu, i) for i, mu in enumerate(mus)])
@@ -481,9 +526,18 @@ class APTLoss(SACLoss):
                     self.source_params(i, "qvalue"),
                     self.source_params(i, "target_qvalue"),
                     self._vmap_source_critics[i],
+                    source_alphas[i],
                 )[0]
                 for i, actor in enumerate(self.source_actors)
             )
+        if self.source_alpha == "own":
+            log_mu = torch.stack([mu.log_prob for mu in mus])  # [S, B]
+            out["loss_source_alpha"] = (
+                F.temperature_loss(self.source_log_alpha.unsqueeze(-1), log_mu, self.target_entropy)
+                .sum(0)
+                .mean()
+            )
+            out["source_alpha"] = source_alphas.mean()
         terms = transfer_terms(
             self.transfer,
             SourceUpdate(
@@ -500,6 +554,7 @@ class APTLoss(SACLoss):
             pi.centre,
             pi.half_range,
             value_scale=1.0 - float(self.value_estimator.gamma),
+            source_alpha=source_alphas.unsqueeze(-1),
             source_rate_gap=self.source_rate_gap,
             redraw=lambda: self._redraw(tensordict),
             target_values=lambda a_pi, a_mu: self._target_values(tensordict, a_pi, a_mu),

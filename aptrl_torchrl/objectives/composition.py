@@ -65,6 +65,7 @@ def transfer_terms(
     half_range: Tensor,
     *,
     value_scale: float,
+    source_alpha: Tensor | float | None = None,
     source_rate_gap: Tensor | None = None,
     redraw: Redraw | None = None,
     target_values: TargetValues | None = None,
@@ -83,6 +84,8 @@ def transfer_terms(
             own critics).
         centre, half_range: the action box.
         value_scale: (1 - gamma), the ``"worth"`` form's reward-per-step scale.
+        source_alpha: the temperature of J1(psi), broadcast against the sources' [S, ..., B]
+            (`APTLoss`'s ``source_alpha``); None: `alpha`.
         source_rate_gap: the return guard's measured gap (`EpisodeLedger.source_rate_gap`).
         redraw: with ``options.beta_grad``, the advantages' own draws (pi's differentiable,
             the sources' detached), so that the gradient of beta * J2 is unbiased.
@@ -100,7 +103,8 @@ def transfer_terms(
     out: dict[str, Tensor] = {}
     if source_update.sync:
         q_source = q_mu_own if source_update.own_critic else q_mu
-        loss = F.sac_actor_loss(mu.log_prob, q_source, alpha)
+        temperature = alpha if source_alpha is None else source_alpha
+        loss = F.sac_actor_loss(mu.log_prob, q_source, temperature)
         out["loss_source_actor"] = (loss if source_update.started else loss * 0.0).sum(0)
     if options.advantage == "worth":  # each actor under the critic that evaluates it
         advantage_source, advantage_target = F.advantages(

@@ -167,6 +167,7 @@ APT_OPTIONS = (
     "num_sources",
     "transfer",
     "sync_source",
+    "source_alpha",
     "own_source_critic",
     "source_update_start",
     "update_order",
@@ -287,6 +288,12 @@ class FusedUpdate(nn.Module):
                 source_params = source_params + self.source_critic.weights()
             if source_params:
                 groups.append({"params": source_params, "lr": source_lr or lr})
+            if self.source_alpha == "own":  # [K, S]
+                log_alphas = torch.stack([loss.source_log_alpha.detach() for loss in losses])
+                self.source_log_alpha = nn.Parameter(log_alphas)
+                self.source_log_alpha.requires_grad_(first.source_log_alpha.requires_grad)
+                if self.source_log_alpha.requires_grad:
+                    groups.append({"params": [self.source_log_alpha], "lr": alpha_lr})
         self.optimizer = torch.optim.Adam(groups, fused=True)
         seeds = range(self.k) if seeds is None else seeds
         self.generators = [torch.Generator().manual_seed(int(s)) for s in seeds]
@@ -357,6 +364,8 @@ class FusedUpdate(nn.Module):
                 loss.num_updates.fill_(self.num_updates)
         for k, loss in enumerate(losses):
             loss.log_alpha.data.copy_(self.log_alpha[k])
+            if self.apt and self.source_alpha == "own":
+                loss.source_log_alpha.data.copy_(self.source_log_alpha[k])
 
     @torch.no_grad()
     def read_back(self) -> None:
@@ -366,6 +375,8 @@ class FusedUpdate(nn.Module):
             getattr(self, name).read_from(self._layers_of(name))
         for k, loss in enumerate(self.losses):
             self.log_alpha.data[k].copy_(loss.log_alpha.detach())
+            if self.apt and self.source_alpha == "own":
+                self.source_log_alpha.data[k].copy_(loss.source_log_alpha.detach())
         if self.apt:
             self.num_updates = int(self.losses[0].num_updates)
 
@@ -504,9 +515,19 @@ class FusedUpdate(nn.Module):
         q = self._twin(x, critic, detached).min(1).values  # [K, M*B]
         return q.view(k, m, n).transpose(0, 1)
 
-    def _source_critic_loss(self, batch, alpha, draw) -> Tensor:
+    def _source_alphas(self, alpha: Tensor) -> Tensor:
+        """Each run's sources' temperatures [K, S], detached (`APTLoss.source_alpha`; `alpha`
+        the target actors' [K, 1])."""
+        if self.source_alpha == "shared":
+            return alpha.expand(self.k, self.s)
+        if self.min_log_alpha is not None or self.max_log_alpha is not None:
+            self.source_log_alpha.data.clamp_(self.min_log_alpha, self.max_log_alpha)
+        return self.source_log_alpha.detach().exp()
+
+    def _source_critic_loss(self, batch, source_alphas, draw) -> Tensor:
         """The sources' own critics' SAC critic loss [K] (summed over each run's sources),
-        bootstrapped with each source's next action; one draw per source, in source order."""
+        bootstrapped with each source's next action at its temperature (`source_alphas`
+        [K, S]); one draw per source, in source order."""
         s = self.s
         repeated = batch
         if s > 1:  # each run's batch once per source, run by run
@@ -514,7 +535,7 @@ class FusedUpdate(nn.Module):
         noise = _run_major(torch.stack([draw() for _ in range(s)]))
         loss = self._critic_loss(
             repeated,
-            alpha.repeat_interleave(s, 0),
+            source_alphas.reshape(self.k * s, 1),  # run by run, as the repeated batch
             self.source,
             self.source_critic,
             self.target_source_critic,
@@ -537,9 +558,16 @@ class FusedUpdate(nn.Module):
         pi, mu = _split_draws(sample, k)
         out = {}
         q_mu_own = None  # each source's own critic at its a_mu, [S, K, B]
+        source_alphas = self._source_alphas(alpha)  # [K, S]
         if self.own_source_critic:
-            out["loss_source_qvalue"] = self._source_critic_loss(batch, alpha, draw)
+            out["loss_source_qvalue"] = self._source_critic_loss(batch, source_alphas, draw)
             q_mu_own = self._own_q(obs, mu.action)
+        if self.source_alpha == "own":
+            log_alphas = self.source_log_alpha.transpose(0, 1).unsqueeze(-1)  # [S, K, 1]
+            out["loss_source_alpha"] = (
+                F.temperature_loss(log_alphas, mu.log_prob, self.target_entropy).sum(0).mean(-1)
+            )
+            out["source_alpha"] = source_alphas.mean(-1)
 
         def q_at(a_pi: Tensor, a_mu: Tensor, critic: EnsembleMLP) -> tuple[Tensor, Tensor]:
             """min Q of `critic` (detached) at a_pi [K, ...] and a_mu [S, K, ...]."""
@@ -577,6 +605,7 @@ class FusedUpdate(nn.Module):
             self.centre,
             self.half_range,
             value_scale=1.0 - self.gamma,
+            source_alpha=source_alphas.transpose(0, 1).unsqueeze(-1),
             source_rate_gap=self.source_rate_gap,
             redraw=redraw,
             target_values=target_values,
@@ -588,6 +617,8 @@ class FusedUpdate(nn.Module):
     def _keep_grads_of(self, stage: Sequence[str]) -> None:
         """Drop the gradients of every parameter that `stage`'s terms do not train."""
         kept = {id(self.log_alpha)} if "loss_alpha" in stage else set()
+        if "loss_source_alpha" in stage and self.apt and self.source_alpha == "own":
+            kept.add(id(self.source_log_alpha))
         for key in stage:
             for name in TRAINED_BY.get(key, ()):
                 kept |= {id(w) for w in getattr(self, name).weights()}
@@ -601,7 +632,7 @@ class FusedUpdate(nn.Module):
         """Scale each run's gradients to total norm <= `max_norm`; the runs' norms [K].
 
         Every trained tensor has the runs' members first, run by run (K actors, 2K critics, K
-        log alphas), so `grad.view(K, -1)` holds one run per row.
+        log alphas, [K, S] source log alphas), so `grad.view(K, -1)` holds one run per row.
         """
         grads = [
             p.grad

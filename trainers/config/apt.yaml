@@ -20,6 +20,9 @@ loss:
   beta_max: 100.0         # upper clip of beta_t = exp(A_S - A_T)
   beta_grad: false        # true: differentiate beta * J2 through beta (authors' code)
   sync_source: true       # train the source actor with J1(psi) on target data
+  source_alpha: shared    # the temperature of the source update: shared (the target actor's
+                          # alpha, eq:sac_loss) | own (tuned to the source's own entropy,
+                          # as fine-tuning runs SAC on it; docs/design.md section 20)
   source_critic: own      # own: its pretrained critic, trained on target data (keeps the
                           # source alive; docs/design.md) | shared: the target critic (paper)
   source_update_start: 0  # J1(psi) starts after this many updates (delayed source update)

@@ -33,12 +33,15 @@ APT_OPTIONS = (
     "beta_max",
     "beta_grad",
     "sync_source",
+    "source_alpha",
     "source_critic",
     "source_update_start",
     "return_guard",
     "update_order",
     "source_choice",
 )
+# what a run whose saved config predates an option ran with (a resume reads its saved config)
+APT_OPTIONS_BEFORE = {"source_alpha": "shared"}
 
 
 class ConfigError(ValueError):
@@ -184,9 +187,9 @@ def source_path(cfg: DictConfig) -> Path:
 def apt_options(cfg: DictConfig) -> dict[str, Any]:
     """`APTLoss` options from the `loss` section."""
     beta = cfg.loss.beta
-    return {
-        "beta": beta if beta == "advantage" else float(beta),
-        **{key: cfg.loss[key] for key in APT_OPTIONS},
+    saved = {**APT_OPTIONS_BEFORE, **cfg.loss}  # a config saved before an option ran without it
+    return {"beta": beta if beta == "advantage" else float(beta)} | {
+        key: saved[key] for key in APT_OPTIONS
     }
 
 

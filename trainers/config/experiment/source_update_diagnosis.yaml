@@ -4,7 +4,10 @@
 # actor loss on its own critic; they differ in three places, each cell changes one of them:
 # the source floor's restores, the warm-up's 1000 random-action frames (fine-tuning's warm-up
 # is all source frames) and the temperature (APT-RL's alpha follows the target actor's
-# entropy, fine-tuning's the source's). The gap shows by 4.5k frames, so the cells stop at 6k.
+# entropy, fine-tuning's the source's). The gap shows by 4.5k frames, so the cells stop at 6k;
+# what they are compared with is floor_trained_fresh's `apt_backward` and `finetune_backward`
+# up to 6k frames (the same commands and seeds: a run does not depend on its frame budget, as
+# `apt_backward_nofloor` equals `apt_backward` up to its first restore).
 # Seeds 400-404 found the defect and now choose the fix: they are selection seeds here.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
@@ -31,5 +34,4 @@ algorithms:
                 tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
 grid:
   - tasks: [halfcheetah/reward/T1]
-    algorithms: [apt_backward_nofloor, apt_backward_source_warmup, apt_backward_fixed_alpha,
-                 finetune_backward, apt_backward]
+    algorithms: [apt_backward_nofloor, apt_backward_source_warmup, apt_backward_fixed_alpha]

@@ -10,4 +10,5 @@ loss:
   beta_grad: true
   sync_source: true
   source_critic: own
+  source_alpha: shared    # one temperature (theirs is fixed at 0.2)
   return_guard: false     # their beta knows no training returns

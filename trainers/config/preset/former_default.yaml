@@ -5,6 +5,7 @@
 loss:
   advantage: soft
   return_guard: false
+  source_alpha: shared
 collector:
   behaviour: target
 deploy: target

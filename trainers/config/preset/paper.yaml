@@ -12,6 +12,7 @@ loss:
   beta_grad: false
   sync_source: true
   source_critic: shared
+  source_alpha: shared    # one temperature, eq:sac_loss's alpha
   return_guard: false
 collector:
   source_frames: 0
