@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from omegaconf import OmegaConf
 
 from aptrl_torchrl.experiments import Experiment, merge_overrides
 
@@ -187,6 +188,21 @@ def test_sweep_writes_each_runs_results_and_skips_them_next_time(local_sweep):
         assert [row["state"] for row in csv.DictReader(f)] == ["started"] * 4
     again = sweep(local_sweep, "local")
     assert "4 runs done, 0 jobs to run" in again.stdout
+
+
+def test_a_finished_sweep_records_the_grid_it_was_last_given(local_sweep, tmp_path):
+    """With every cell done, a narrower grid still rewrites experiment.yaml, which the report
+    reads as the planned cells: no cell shows as "not run yet" after it was dropped."""
+    shutil.copytree(local_sweep / "local", tmp_path / "narrow", symlinks=True)
+    planned = tmp_path / "narrow" / "results" / "smoke" / "experiment.yaml"
+
+    def grid() -> list:
+        return OmegaConf.to_container(OmegaConf.load(planned).grid)
+
+    assert grid()[0]["algorithms"] == ["sac", "ppo"]
+    narrow = "experiment.grid=[{tasks:[halfcheetah/damping/T1],algorithms:[sac]}]"
+    assert "0 jobs to run" in sweep(tmp_path, "narrow", narrow).stdout
+    assert grid()[0]["algorithms"] == ["sac"]
 
 
 def test_a_raised_budget_resumes_the_runs(local_sweep, tmp_path):

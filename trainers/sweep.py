@@ -123,6 +123,9 @@ def main(cfg: DictConfig) -> None:
         for job in jobs:
             print(f"  {job.name}: python {commands.describe(job)}")
         return
+    folder = results_root / experiment.name
+    folder.mkdir(parents=True, exist_ok=True)
+    OmegaConf.save(cfg.experiment, folder / "experiment.yaml")  # what the report calls planned
     if not jobs:
         return
     run_job = functools.partial(
@@ -139,9 +142,6 @@ def main(cfg: DictConfig) -> None:
     # Ctrl-C reaches the jobs through the terminal; a SIGTERM to this process is passed on
     signal.signal(signal.SIGINT, lambda *_: request_stop())
     signal.signal(signal.SIGTERM, lambda signum, _: request_stop(signum))
-    folder = results_root / experiment.name
-    folder.mkdir(parents=True, exist_ok=True)
-    OmegaConf.save(cfg.experiment, folder / "experiment.yaml")  # what the report calls planned
     failed = []
     with tqdm(total=len(jobs), desc=experiment.name, unit="job") as bar:
         for outcome in outcomes:

@@ -170,5 +170,3 @@ grid:
   - apt_backward_nofloor
   - apt_backward_source_warmup
   - apt_backward_fixed_alpha
-  - finetune_backward
-  - apt_backward

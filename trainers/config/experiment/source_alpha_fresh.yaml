@@ -1,0 +1,22 @@
+# The fresh-seed verdict on `loss.source_alpha=own` as the default (docs/design.md section
+# 20), on seeds 500-504, which chose nothing: the default single-source cell against
+# fine-tuning the same source and the source unchanged, on reward T1 (backward source, where
+# the shared temperature trailed fine-tuning) and damping T4 (forward source). The unchanged
+# sources' cells are deterministic and the same on every seed: copied from
+# multi_source_fresh. multi_source's settings: 15k frames, 2k warm-up, 5 eval episodes every
+# 1500 frames.
+defaults:
+  - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
+  - _self_
+
+name: source_alpha_fresh
+description: The default with the source's own temperature against fine-tuning and the unchanged source, reward T1 (backward source) and damping T4, fresh seeds 500-504, 15k frames
+frames: 15000
+seeds: [500, 501, 502, 503, 504]
+seeds_role: held-out       # they chose nothing: the verdicts
+overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+grid:                       # launch order: reward T1's cells, then damping T4's
+  - tasks: [halfcheetah/reward/T1]
+    algorithms: [apt_backward, finetune_backward]
+  - tasks: [halfcheetah/damping/T4]
+    algorithms: [apt, finetune]
