@@ -523,6 +523,19 @@ def test_several_sources_need_one_critic_each():
 
 
 # -- the source's temperature --------------------------------------------------------------
+def own_critic_loss(**options) -> APTLoss:
+    """One source with its own critic."""
+    loss = APTLoss(
+        small_actor(0),
+        small_critic(1),
+        small_actor(2),
+        source_qvalue_network=small_critic(4),
+        **options,
+    )
+    loss.make_value_estimator(gamma=0.99)
+    return loss
+
+
 def source_update_terms(loss: APTLoss, batch) -> dict[str, torch.Tensor]:
     torch.manual_seed(0)
     out = loss(batch.clone())
@@ -535,20 +548,8 @@ def test_the_source_update_follows_its_own_temperature(source_alpha):
     temperatures agree; moving the target actor's alpha moves them only with "shared",
     moving the source's own only with "own"."""
     batch = random_batch(32)
-
-    def loss_with(**options) -> APTLoss:
-        loss = APTLoss(
-            small_actor(0),
-            small_critic(1),
-            small_actor(2),
-            source_qvalue_network=small_critic(4),
-            alpha_init=0.5,
-            **options,
-        )
-        loss.make_value_estimator(gamma=0.99)
-        return loss
-
-    loss, shared = loss_with(source_alpha=source_alpha), loss_with()
+    loss = own_critic_loss(alpha_init=0.5, source_alpha=source_alpha)
+    shared = own_critic_loss(alpha_init=0.5)
     start = source_update_terms(loss, batch)
     for key, value in source_update_terms(shared, batch).items():
         torch.testing.assert_close(start[key], value, rtol=0, atol=0, msg=key)
@@ -567,14 +568,7 @@ def test_the_source_update_follows_its_own_temperature(source_alpha):
 def test_the_source_temperature_loss_tracks_the_source_entropy():
     """`loss_source_alpha` is SAC's temperature loss on the source's own draws: its gradient
     in log alpha_S is -(E[log mu(a|s)] + target entropy), as `loss_alpha`'s is for pi."""
-    loss = APTLoss(
-        small_actor(0),
-        small_critic(1),
-        small_actor(2),
-        source_qvalue_network=small_critic(4),
-        source_alpha="own",
-    )
-    loss.make_value_estimator(gamma=0.99)
+    loss = own_critic_loss(source_alpha="own")
     batch = random_batch(64)
     torch.manual_seed(0)
     out = loss(batch.clone())
