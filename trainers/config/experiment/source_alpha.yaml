@@ -27,6 +27,10 @@ algorithms:
     overrides: [source=checkpoints/halfcheetah_backward_source.pt, loss.source_alpha=own,
                 collector.source_frames=2000, tau.mode=off, collector.init_random_frames=2000,
                 eval.interval=1500]
+  apt_own_alpha_source_warmup:           # the second candidate on damping T4
+    script: apt
+    overrides: [loss.source_alpha=own, collector.source_frames=2000, tau.mode=off,
+                collector.init_random_frames=2000, eval.interval=1500]
   apt_own_alpha:
     script: apt
     overrides: [loss.source_alpha=own, tau.mode=off, collector.init_random_frames=2000,
@@ -35,4 +39,4 @@ grid:                       # launch order: the defect's target first
   - tasks: [halfcheetah/reward/T1]
     algorithms: [apt_backward_own_alpha, apt_backward_own_alpha_source_warmup]
   - tasks: [halfcheetah/damping/T4]
-    algorithms: [apt_own_alpha]
+    algorithms: [apt_own_alpha_source_warmup, apt_own_alpha]
