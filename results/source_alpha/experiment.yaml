@@ -139,6 +139,14 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
+  apt_own_alpha_source_warmup:
+    script: apt
+    overrides:
+    - loss.source_alpha=own
+    - collector.source_frames=2000
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
   apt_own_alpha:
     script: apt
     overrides:
@@ -172,4 +180,5 @@ grid:
 - tasks:
   - halfcheetah/damping/T4
   algorithms:
+  - apt_own_alpha_source_warmup
   - apt_own_alpha
