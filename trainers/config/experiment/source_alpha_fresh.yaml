@@ -1,8 +1,10 @@
-# The fresh-seed verdict on `loss.source_alpha=own` as the default (docs/design.md section
-# 20), on seeds 500-504, which chose nothing: the default single-source cell against
-# fine-tuning the same source and the source unchanged, on reward T1 (backward source, where
-# the shared temperature trailed fine-tuning) and damping T4 (forward source). The unchanged
-# sources' cells are deterministic and the same on every seed: copied from
+# The fresh-seed verdict on the candidate that `source_alpha` chooses becoming the default
+# (docs/design.md section 20: the source update at its own temperature, with a warm-up that
+# acts with the source throughout), on seeds 500-504, which chose nothing. Launch it only
+# after the default has switched: its cells are the default's. The default single-source cell
+# against fine-tuning the same source and the source unchanged, on reward T1 (backward source,
+# where the shared temperature trailed fine-tuning) and damping T4 (forward source). The
+# unchanged sources' cells are deterministic and the same on every seed: copied from
 # multi_source_fresh. multi_source's settings: 15k frames, 2k warm-up, 5 eval episodes every
 # 1500 frames.
 defaults:
