@@ -259,6 +259,9 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     assert describe_apt(tmp_path).endswith("(`guarded`), source floor (critic `best`)")
     config.write_text(config.read_text() + "source_floor_critic: trained\n")
     assert describe_apt(tmp_path).endswith("source floor (critic `trained`)")
+    assert "temperature" not in describe_apt(tmp_path)
+    config.write_text(config.read_text().replace("return_guard: true", "source_alpha: own"))
+    assert "critic `own`, the source's own temperature, 1000 source-acted" in describe_apt(tmp_path)
 
 
 def test_the_multi_source_section_compares_with_the_better_single_source(tmp_path):

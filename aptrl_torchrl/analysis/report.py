@@ -212,21 +212,23 @@ def seeds_note(folder: Path) -> list[str]:
 
 def describe_apt(folder: Path) -> str:
     """How the `apt` cells ran, from one run's `config.yaml`: the advantage form, who acted
-    and what was deployed, the source floor and the critic it keeps (keys a run of an older
-    default lacks are the paper's, and the floor's first critic choice)."""
+    and what was deployed, the source's temperature where it is its own, the source floor and
+    the critic it keeps (keys a run of an older default lacks are the paper's, and the floor's
+    first critic choice)."""
     configs = sorted(folder.glob("*/*/*/apt/seed*/config.yaml"))
     if not configs:
         return "none ran"
     cfg = yaml.safe_load(configs[0].read_text())
     loss, collector = cfg.get("loss", {}), cfg.get("collector", {})
     guard = ", return guard" if loss.get("return_guard") else ""
+    temperature = ", the source's own temperature" if loss.get("source_alpha") == "own" else ""
     frames = collector.get("source_frames", 0)
     if frames is None:  # the scripts' null: half of the warm-up
         frames = collector.get("init_random_frames", 0) // 2
     init = cfg.get("init_target", "scratch")
     return (
         f"advantage `{loss.get('advantage', 'soft')}`{guard}, source critic "
-        f"`{loss.get('source_critic', 'own')}`, {frames} source-acted warm-up frames, "
+        f"`{loss.get('source_critic', 'own')}`{temperature}, {frames} source-acted warm-up frames, "
         f"behaviour `{collector.get('behaviour', 'target')}`, deployed "
         f"`{cfg.get('deploy', 'target')}`"
         + ("" if init == "scratch" else f", target actor from the source (`{init}`)")

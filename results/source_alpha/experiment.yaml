@@ -155,9 +155,9 @@ algorithms:
     - collector.init_random_frames=2000
     - eval.interval=1500
 name: source_alpha
-description: The source update at the source's own temperature against the shared
-  one, reward T1 (backward source) and damping T4, seeds 400-404 (selection), 15k
-  frames
+description: The source update at the source's own temperature, alone and with a source-only
+  warm-up, against the shared one, reward T1 (backward source) and damping T4, seeds
+  400-404 (selection), 15k frames
 frames: 15000
 seeds:
 - 400
@@ -181,4 +181,3 @@ grid:
   - halfcheetah/damping/T4
   algorithms:
   - apt_own_alpha_source_warmup
-  - apt_own_alpha

@@ -40,4 +40,5 @@ grid:                       # launch order: the defect's target first
   - tasks: [halfcheetah/reward/T1]
     algorithms: [apt_backward_own_alpha, apt_backward_own_alpha_source_warmup]
   - tasks: [halfcheetah/damping/T4]
-    algorithms: [apt_own_alpha_source_warmup, apt_own_alpha]
+    algorithms: [apt_own_alpha_source_warmup]   # apt_own_alpha: the first candidate, which
+                                                # failed on reward T1; not run
