@@ -107,6 +107,14 @@ def tanh_normal_log_prob(dist, action: Tensor, eps: float = 1e-6) -> Tensor:
     return F.tanh_normal_log_prob_at(root.loc, root.scale, action, centre, half_range, eps)
 
 
+def clamped_temperature(log_alpha: Tensor, min_log_alpha, max_log_alpha) -> Tensor:
+    """exp(log_alpha), detached, after clamping log_alpha in place to SAC's bounds (None: no
+    bound), as `SACLoss._alpha` does for the target actor's."""
+    if min_log_alpha is not None or max_log_alpha is not None:
+        log_alpha.data.clamp_(min_log_alpha, max_log_alpha)
+    return log_alpha.detach().exp()
+
+
 def _action_box(dist) -> tuple[Tensor, Tensor]:
     return (dist.high + dist.low) / 2, (dist.high - dist.low) / 2
 
@@ -310,7 +318,7 @@ class APTLoss(SACLoss):
         self.num_sources = len(sources)
         self.source_alpha = source_alpha
         if source_alpha == "own":  # one per source, from alpha_init, trained like log_alpha
-            start = self.log_alpha.detach().clone().expand(self.num_sources).clone()
+            start = self.log_alpha.detach().expand(self.num_sources).clone()
             if self.log_alpha.requires_grad:
                 self.source_log_alpha = torch.nn.Parameter(start)
             else:
@@ -481,9 +489,7 @@ class APTLoss(SACLoss):
         """The temperature of each source's update [S], detached (`source_alpha`)."""
         if self.source_alpha == "shared":
             return self._alpha.expand(self.num_sources)
-        if self.min_log_alpha is not None or self.max_log_alpha is not None:
-            self.source_log_alpha.data.clamp_(self.min_log_alpha, self.max_log_alpha)
-        return self.source_log_alpha.detach().exp()
+        return clamped_temperature(self.source_log_alpha, self.min_log_alpha, self.max_log_alpha)
 
     # -- forward --------------------------------------------------------------------------
     def count_update(self) -> None:

@@ -42,6 +42,7 @@ from ..objectives import functional as F
 from ..objectives.apt_loss import (
     LOSS_TERMS,
     APTLoss,
+    clamped_temperature,
     source_diagnostics,
     stage_keys,
     update_stages,
@@ -454,9 +455,8 @@ class FusedUpdate(nn.Module):
         shape = tuple(batch["action"].shape[1:])
         noise = list(noise) if noise is not None else None
         draw = (lambda: noise.pop(0)) if noise is not None else (lambda: self._noise(shape))
-        if self.min_log_alpha is not None or self.max_log_alpha is not None:
-            self.log_alpha.data.clamp_(self.min_log_alpha, self.max_log_alpha)
-        alpha = self.log_alpha.detach().exp().unsqueeze(-1)  # [K, 1]
+        alpha = clamped_temperature(self.log_alpha, self.min_log_alpha, self.max_log_alpha)
+        alpha = alpha.unsqueeze(-1)  # [K, 1]
 
         out = {
             "loss_qvalue": self._critic_loss(
@@ -520,9 +520,7 @@ class FusedUpdate(nn.Module):
         the target actors' [K, 1])."""
         if self.source_alpha == "shared":
             return alpha.expand(self.k, self.s)
-        if self.min_log_alpha is not None or self.max_log_alpha is not None:
-            self.source_log_alpha.data.clamp_(self.min_log_alpha, self.max_log_alpha)
-        return self.source_log_alpha.detach().exp()
+        return clamped_temperature(self.source_log_alpha, self.min_log_alpha, self.max_log_alpha)
 
     def _source_critic_loss(self, batch, source_alphas, draw) -> Tensor:
         """The sources' own critics' SAC critic loss [K] (summed over each run's sources),
