@@ -7,10 +7,12 @@ With `tau.mode=live` (default) every APT-RL run has a scratch-SAC sibling run (`
 in the same driver, and tau is computed from the two runs' metrics at each evaluation; with
 `baseline=<run folder>`, against that finished run.
 
-The warm-up (`collector.init_random_frames`) acts with the source actor for its first half
-(`collector.source_frames`), at random for the rest: with random actions only, the critic has
-never seen what the source's actions do, and on a target where the source is adversarial the
-target actor was pulled toward it unopposed (docs/design.md section 10).
+The warm-up (`collector.init_random_frames`) acts with the source actor throughout
+(`collector.source_frames`; `null`: the first half, `0`: at random): with random actions only,
+the critic has never seen what the source's actions do, and on a target where the source is
+adversarial the target actor was pulled toward it unopposed (docs/design.md section 10); with
+a whole source-acted warm-up and the source updated at its own temperature
+(`loss.source_alpha=own`), the source update runs as fine-tuning would (section 20).
 """
 
 from __future__ import annotations

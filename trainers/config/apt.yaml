@@ -20,9 +20,9 @@ loss:
   beta_max: 100.0         # upper clip of beta_t = exp(A_S - A_T)
   beta_grad: false        # true: differentiate beta * J2 through beta (authors' code)
   sync_source: true       # train the source actor with J1(psi) on target data
-  source_alpha: shared    # the temperature of the source update: shared (the target actor's
-                          # alpha, eq:sac_loss) | own (tuned to the source's own entropy,
-                          # as fine-tuning runs SAC on it; docs/design.md section 20)
+  source_alpha: own       # the temperature of the source update: own (tuned to the source's
+                          # own entropy, as fine-tuning runs SAC on it; docs/design.md section
+                          # 20) | shared (the target actor's alpha, eq:sac_loss, the paper)
   source_critic: own      # own: its pretrained critic, trained on target data (keeps the
                           # source alive; docs/design.md) | shared: the target critic (paper)
   source_update_start: 0  # J1(psi) starts after this many updates (delayed source update)
@@ -45,8 +45,9 @@ baseline: null            # a finished scratch-SAC run folder: tau in reference 
 collector:
   total_frames: 12000     # `make run`: APT and scratch SAC in lockstep within 15 min on 2 cores
   init_random_frames: 2000 # warm-up frames before the first update
-  source_frames: null     # the first this many of them act with the source actor (null: half;
-                          # 0: all random; docs/design.md section 10)
+  source_frames: ${.init_random_frames} # the first this many of them act with the source
+                          # actor: all of them (docs/design.md section 20) | null: the first half
+                          # | 0: all random (sections 10)
   behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the
                           # source if A_S - A_T > 0) | guarded (worth, and the source
                           # earned at least the target actor's reward per step) | target

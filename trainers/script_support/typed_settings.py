@@ -40,8 +40,31 @@ APT_OPTIONS = (
     "update_order",
     "source_choice",
 )
-# what a run whose saved config predates an option ran with (a resume reads its saved config)
-APT_OPTIONS_BEFORE = {"source_alpha": "shared"}
+# what an APT-RL run whose saved config predates an option ran with (a resume reads its saved
+# config; the finished experiments' configs are checked against today's commands with it)
+OPTIONS_BEFORE = {
+    "loss.return_guard": False,
+    "loss.update_order": "parallel",
+    "loss.source_choice": "all",
+    "loss.source_alpha": "shared",
+    "collector.source_frames": 0,
+    "collector.behaviour": "target",
+    "deploy": "target",
+    "init_target": "scratch",
+    "source_floor": False,
+    "source_floor_critic": FLOOR_CRITIC_BEFORE_OPTION,
+}
+_ABSENT = object()
+
+
+def with_options_before(cfg: DictConfig) -> DictConfig:
+    """A copy of an APT-RL config with every option it predates set to what its run ran with
+    (`OPTIONS_BEFORE`); a config that names them all comes back equal."""
+    filled = OmegaConf.create(OmegaConf.to_container(cfg))
+    for key, value in OPTIONS_BEFORE.items():
+        if OmegaConf.select(filled, key, default=_ABSENT) is _ABSENT:
+            OmegaConf.update(filled, key, value, force_add=True)
+    return filled
 
 
 class ConfigError(ValueError):
@@ -186,10 +209,10 @@ def source_path(cfg: DictConfig) -> Path:
 
 def apt_options(cfg: DictConfig) -> dict[str, Any]:
     """`APTLoss` options from the `loss` section."""
-    beta = cfg.loss.beta
-    saved = {**APT_OPTIONS_BEFORE, **cfg.loss}  # a config saved before an option ran without it
+    loss = with_options_before(cfg).loss
+    beta = loss.beta
     return {"beta": beta if beta == "advantage" else float(beta)} | {
-        key: saved[key] for key in APT_OPTIONS
+        key: loss[key] for key in APT_OPTIONS
     }
 
 

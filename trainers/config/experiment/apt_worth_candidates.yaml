@@ -16,8 +16,14 @@ seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 script_overrides:          # made before the source floor became the default (design 18)
-  apt: [source_floor=false]
+  apt: [preset=design19_default, source_floor=false]
+# and before design 20's default (each source its own temperature, the whole warm-up
+# acted by the source): preset=design19_default, a cell's own preset replacing it
 algorithms:
+  apt:                     # the default of its time, design 10's (halfcheetah_slice1's apt)
+    script: apt
+    overrides: [preset=former_default, tau.mode=off, collector.init_random_frames=2000,
+                eval.interval=1500]
   apt_worth:               # beta, who acts and what is deployed, all from A_S - A_T = (1 - gamma)
     script: apt            # (V_S under the source's own critic - V_T under the target critic)
     overrides: [loss.advantage=worth, collector.behaviour=worth, deploy=worth,

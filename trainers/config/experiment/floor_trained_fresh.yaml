@@ -16,6 +16,9 @@ frames: 15000
 seeds: [400, 401, 402, 403, 404]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+script_overrides:          # made before design 20's default (each source its own temperature,
+  apt: [preset=design19_default]  # the whole warm-up acted by the source); a cell's own
+                          # preset replaces it
 algorithms:
   apt_backward_best:       # apt_backward with the floor's first critic choice, for the
     script: apt            # reward T1 cell that trailed fine-tuning with `trained`

@@ -15,7 +15,9 @@ seeds_role: held-out       # they chose nothing
 overrides: [eval.episodes=5, eval.interval=5000, wandb.mode=disabled, logger=csv,
             progress_bar=false]
 script_overrides:          # its apt damping T1 cell ran before `trained` became the floor's
-  apt: [source_floor_critic=best]   # critic default (design 19): every apt cell stays alike
+  apt: [preset=design19_default, source_floor_critic=best]   # critic default (design 19): every apt cell stays alike
+# and before design 20's default (each source its own temperature, the whole warm-up
+# acted by the source): preset=design19_default, a cell's own preset replacing it
 algorithms:                # reduced_scale.yaml's commands with evaluations every 5k frames
   sac:
     script: sac

@@ -17,7 +17,9 @@ seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 script_overrides:          # made before the source floor became the default (design 18)
-  apt: [source_floor=false]
+  apt: [preset=former_default, source_floor=false]
+# its default-apt cells ran design 10's default (preset=former_default, a cell's own
+# preset replacing it)
 algorithms:                 # the former default's fixed-beta runs (random warm-up only)
   apt_random_warmup_beta0.5:
     script: apt

@@ -15,6 +15,9 @@ frames: 15000
 seeds: [100, 101, 102, 103, 104]
 seeds_role: selection
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+script_overrides:          # made before design 20's default (each source its own temperature,
+  apt: [preset=design19_default]  # the whole warm-up acted by the source); a cell's own
+                          # preset replaces it
 algorithms:
   apt_own_alpha_source_warmup:
     script: apt

@@ -19,6 +19,9 @@ frames: 6000
 seeds: [400, 401, 402, 403, 404]
 seeds_role: selection      # they found the defect and choose the fix
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+script_overrides:          # made before design 20's default (each source its own temperature,
+  apt: [preset=design19_default]  # the whole warm-up acted by the source); a cell's own
+                          # preset replaces it
 algorithms:
   apt_backward_nofloor:
     script: apt

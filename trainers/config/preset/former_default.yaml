@@ -1,12 +1,14 @@
 # @package _global_
 # apt.py's default before docs/design.md section 13 (the first slice's `apt` cells): the soft
 # advantage of eq:adv, no return guard, the target actor acting and deployed; the source's own
-# critic and the source-acted warm-up as today. Pins the finished experiments' variants.
+# critic and the first half of the warm-up acted by the source. Pins the finished experiments'
+# variants.
 loss:
   advantage: soft
   return_guard: false
   source_alpha: shared
 collector:
+  source_frames: null     # half of the warm-up
   behaviour: target
 deploy: target
 init_target: scratch
