@@ -20,7 +20,7 @@ script_overrides:          # made before the source floor became the default (de
 # and before design 20's default (each source its own temperature, the whole warm-up
 # acted by the source): preset=design19_default, a cell's own preset replacing it
 algorithms:
-  apt:                     # the default of its time, design 10's (halfcheetah_slice1's apt)
+  apt:                     # the default before design 13 (halfcheetah_slice1's apt)
     script: apt
     overrides: [preset=former_default, tau.mode=off, collector.init_random_frames=2000,
                 eval.interval=1500]

@@ -18,7 +18,7 @@ seeds_role: selection      # these seeds chose defaults (docs/design.md sections
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 script_overrides:          # made before the source floor became the default (design 18)
   apt: [preset=former_default, source_floor=false]
-# its default-apt cells ran design 10's default (preset=former_default, a cell's own
+# its default-apt cells ran the default before design 13 (preset=former_default, a cell's own
 # preset replacing it)
 algorithms:                 # the former default's fixed-beta runs (random warm-up only)
   apt_random_warmup_beta0.5:

@@ -3,16 +3,17 @@
 # acts with the source throughout), on seeds 500-504, which chose nothing. Launch it only
 # after the default has switched: its cells are the default's. The default single-source cell
 # against fine-tuning the same source and the source unchanged, on reward T1 (backward source,
-# where the shared temperature trailed fine-tuning) and damping T4 (forward source). The
-# unchanged sources' cells are deterministic and the same on every seed: copied from
-# multi_source_fresh. multi_source's settings: 15k frames, 2k warm-up, 5 eval episodes every
-# 1500 frames.
+# where the shared temperature trailed fine-tuning) and damping T4 (forward source); then
+# the issue's multi-source goal under the new default (both sources against the better single
+# source and SAC). The unchanged sources' cells are deterministic and the same on every seed:
+# copied from multi_source_fresh. multi_source's settings: 15k frames, 2k warm-up, 5 eval
+# episodes every 1500 frames.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
   - _self_
 
 name: source_alpha_fresh
-description: The default with the source's own temperature against fine-tuning and the unchanged source, reward T1 (backward source) and damping T4, fresh seeds 500-504, 15k frames
+description: The default with the source's own temperature against fine-tuning and the unchanged source, reward T1 (backward source) and damping T4, and both sources against the better one and SAC, fresh seeds 500-504, 15k frames
 frames: 15000
 seeds: [500, 501, 502, 503, 504]
 seeds_role: held-out       # they chose nothing: the verdicts
@@ -22,3 +23,9 @@ grid:                       # launch order: reward T1's cells, then damping T4's
     algorithms: [apt_backward, finetune_backward]
   - tasks: [halfcheetah/damping/T4]
     algorithms: [apt, finetune]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
+    algorithms: [apt_multi, sac]
+  - tasks: [halfcheetah/reward/T1]   # copied from multi_source_fresh
+    algorithms: [zeroshot_backward]
+  - tasks: [halfcheetah/damping/T4]  # copied from multi_source_fresh
+    algorithms: [zeroshot]
