@@ -77,7 +77,16 @@ def test_sac_writes_a_run_folder(sac_runs):
     [
         ("halfcheetah", "halfcheetah/damping/T1", []),  # tau live: scratch SAC in lockstep
         ("halfcheetah", "halfcheetah/damping/T4", ["fast=false", "loss.update_order=sequential"]),
-        ("ant", "ant/legs/T1", ["loss.sync_source=false", "loss.advantage=soft", "tau.mode=off"]),
+        (
+            "ant",
+            "ant/legs/T1",
+            [
+                "loss.sync_source=false",
+                "loss.advantage=soft",
+                "loss.source_alpha=shared",
+                "tau.mode=off",
+            ],
+        ),
         (
             "halfcheetah",
             "halfcheetah/reward/T1",
@@ -270,8 +279,10 @@ def test_a_results_folder_can_be_given_as_the_first_argument(tmp_path):
 @pytest.mark.parametrize(
     ("config", "overrides", "frames"),
     [
-        ("apt", [], 1000),  # half of apt.py's 2000 warm-up frames
-        ("apt", ["collector.init_random_frames=500"], 250),
+        ("apt", [], 2000),  # all of apt.py's 2000 warm-up frames
+        ("apt", ["collector.init_random_frames=500"], 500),
+        ("apt", ["collector.source_frames=null"], 1000),  # their first half
+        ("apt", ["preset=design19_default", "collector.init_random_frames=500"], 250),
         ("apt", ["collector.source_frames=0"], 0),
         ("apt", ["preset=authors"], 0),  # their code warms up at random
         ("sac", [], 0),

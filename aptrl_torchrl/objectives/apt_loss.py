@@ -271,7 +271,8 @@ class APTLoss(SACLoss):
         if source_alpha == "own" and not sync_source:
             raise ValueError(
                 "source_alpha='own' tunes the temperature of the source update: it needs "
-                "sync_source=True."
+                "sync_source=True; a frozen source (sync_source=False) takes "
+                "source_alpha='shared'."
             )
         _check_choice("update_order", update_order, UPDATE_ORDERS)
         _check_choice("source_choice", source_choice, F.SOURCE_CHOICES)
