@@ -124,8 +124,8 @@ algorithms:
     - eval.interval=1500
 name: source_alpha_fresh
 description: The default with the source's own temperature against fine-tuning and
-  the unchanged source, reward T1 (backward source) and damping T4, fresh seeds 500-504,
-  15k frames
+  the unchanged source, reward T1 (backward source) and damping T4, and both sources
+  against the better one and SAC, fresh seeds 500-504, 15k frames
 frames: 15000
 seeds:
 - 500
@@ -150,3 +150,17 @@ grid:
   algorithms:
   - apt
   - finetune
+- tasks:
+  - halfcheetah/reward/T1
+  - halfcheetah/damping/T4
+  algorithms:
+  - apt_multi
+  - sac
+- tasks:
+  - halfcheetah/reward/T1
+  algorithms:
+  - zeroshot_backward
+- tasks:
+  - halfcheetah/damping/T4
+  algorithms:
+  - zeroshot

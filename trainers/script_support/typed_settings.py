@@ -145,9 +145,11 @@ def run_settings(
     """The off-policy scripts' `RunSettings` for one seed; `actor_choice`: an APT-RL run, which
     takes `collector.behaviour`, `deploy`, `init_target` and `source_floor` (with
     `source_floor_critic`; its scratch
-    sibling keeps the target actor, from scratch)."""
+    sibling keeps the target actor, from scratch); a saved config that predates one of them
+    ran with its `OPTIONS_BEFORE` value."""
     optim = cfg.optim
-    behaviour = cfg.collector.get("behaviour", "target") if actor_choice else "target"
+    apt = with_options_before(cfg) if actor_choice else None
+    behaviour = apt.collector.behaviour if apt else "target"
     return RunSettings(
         task=cfg.task,
         seed=seed,
@@ -174,10 +176,10 @@ def run_settings(
         eval=eval_settings(cfg),
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
         tracked=tuple(tracked),
-        deploy=cfg.get("deploy", "target") if actor_choice else "target",
-        init_target=cfg.get("init_target", "scratch") if actor_choice else "scratch",
-        source_floor=bool(cfg.get("source_floor", False)) if actor_choice else False,
-        source_floor_critic=cfg.get("source_floor_critic", FLOOR_CRITIC_BEFORE_OPTION),
+        deploy=apt.deploy if apt else "target",
+        init_target=apt.init_target if apt else "scratch",
+        source_floor=bool(apt.source_floor) if apt else False,
+        source_floor_critic=apt.source_floor_critic if apt else FLOOR_CRITIC_BEFORE_OPTION,
     )
 
 
