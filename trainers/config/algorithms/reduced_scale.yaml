@@ -1,13 +1,13 @@
 # The algorithms of the reduced-scale experiments (halfcheetah_slice1, slice2, multi_source, ...):
-# each a script and its overrides. Every off-policy learner gets 2k warm-up frames (random
-# actions; APT-RL acts with the source for the first 1000 of them, fine-tuning for all, and
-# updates from 2k frames), then 50
-# updates per 50 frames; deterministic evaluation every 1500 frames (APT-RL: of its source
-# actor too).
+# each a script and its overrides. Every off-policy learner gets 2k warm-up frames (SAC: random
+# actions; fine-tuning: the source; APT-RL: apt.py's default, since docs/design.md section 20
+# all the source's, before that the first 1000, which the finished experiments pin) and
+# updates from 2k frames, then 50 updates per 50 frames; deterministic evaluation every 1500
+# frames (APT-RL: of its source actor too).
 sac:
   script: sac
   overrides: [collector.init_random_frames=2000, eval.interval=1500]
-apt:                      # the default: the first 1000 warm-up frames act with the source
+apt:                      # apt.py's default
   script: apt
   overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
 apt_random_warmup:        # the former default: a warm-up of random actions only
@@ -61,7 +61,7 @@ apt_backward:             # from the backward HalfCheetah source alone (trained 
   script: apt
   overrides: [source=checkpoints/halfcheetah_backward_source.pt, tau.mode=off,
               collector.init_random_frames=2000, eval.interval=1500]
-apt_multi:                # from both sources: each its own critic and beta_i (500 warm-up frames each)
+apt_multi:                # from both sources: each its own critic and beta_i (the source-acted warm-up shared)
   script: apt
   overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
               tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
