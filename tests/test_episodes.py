@@ -82,3 +82,34 @@ def test_several_sources_each_have_their_reward_rate():
     assert ledger.last_return("source1") == 6
     with pytest.raises(ValueError, match="actor must be one of"):
         ledger.acted("source2")
+
+
+def test_without_target_or_random_frames_each_source_is_measured_against_the_best_other():
+    """A warm-up the sources played throughout leaves the return guard no target actor's or
+    random frames to measure against: each source then against the best other source (one
+    source: no evidence, +inf); the target actor's frames replace that reference."""
+    ledger = EpisodeLedger(window=4, sources=3)
+    for actor in ["source", "source", "source1", "source1"]:
+        ledger.acted(actor)
+    batch = frames([1, 0, 1, 0], [0, 1, 0, 1], [-14, -28, 14, 28])
+    batch["next", "reward"] = torch.tensor([-14.0, -14.0, 14.0, 14.0]).view(4, 1)
+    ledger.observe(batch)
+    assert (ledger.source_rate_gap(0), ledger.source_rate_gap(1)) == (-28.0, 28.0)
+    assert ledger.source_rate_gap(2) == math.inf  # source 2 has not acted
+    assert ledger.best_source() == 1 and ledger.source_earns_more()
+    ledger.acted("target")
+    batch = frames([1], [0], [2])
+    batch["next", "reward"] = torch.tensor([2.0]).view(1, 1)
+    ledger.observe(batch)
+    assert (ledger.source_rate_gap(0), ledger.source_rate_gap(1)) == (-16.0, 12.0)
+    alone = EpisodeLedger(window=4)
+    alone.acted("source")
+    alone.observe(frames([1], [0], [-14]))
+    assert alone.source_rate_gap() == math.inf
+    unchecked = EpisodeLedger(window=4, sources=2, compare_sources=False)  # rate_reference=none
+    for actor in ["source", "source1"]:
+        unchecked.acted(actor)
+    batch = frames([1, 1], [1, 1], [-14, 14])
+    batch["next", "reward"] = torch.tensor([-14.0, 14.0]).view(2, 1)
+    unchecked.observe(batch)
+    assert unchecked.source_rate_gap(0) == unchecked.source_rate_gap(1) == math.inf

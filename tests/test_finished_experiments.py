@@ -30,14 +30,18 @@ FINISHED = sorted(
 
 def effective(cfg: dict[str, Any], script: str) -> dict[str, Any]:
     """`cfg` flattened to dotted keys as its run used them: an APT-RL config with the options
-    it predates filled in, `source_frames`' null as its frame count, and the floor's critic
-    only where the floor is on."""
+    it predates filled in, `source_frames`' null as its frame count, the floor's critic only
+    where the floor is on, and the sources' rate reference only where it can act (several
+    sources and no random warm-up frames)."""
     conf = OmegaConf.create(cfg)
     if script == "apt":
         conf = with_options_before(conf)
         conf.collector.source_frames = source_frames(conf.collector)
         if not conf.source_floor:
             del conf["source_floor_critic"]
+        several = OmegaConf.is_list(conf.source) and len(conf.source) > 1
+        if not several or conf.collector.source_frames < conf.collector.init_random_frames:
+            del conf["rate_reference"]
     flat: dict[str, Any] = {}
 
     def walk(node: Any, prefix: str) -> None:

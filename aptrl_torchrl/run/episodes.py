@@ -29,9 +29,10 @@ class EpisodeLedger:
     ``source`` (source 0), ``source1``, ... (`source_actor_name`), ``target`` and ``random``.
     """
 
-    def __init__(self, window: int = 1000, sources: int = 1) -> None:
+    def __init__(self, window: int = 1000, sources: int = 1, compare_sources: bool = True) -> None:
         self.actors = (*(source_actor_name(i) for i in range(sources)), *ACTORS[1:])
         self.sources = sources
+        self.compare_sources = compare_sources  # `source_rate_gap`'s last reference
         self._pending: list[str] = []  # this batch's actors, frame by frame
         self._episode: str | None = None  # the actor of the running episode, or "mixed"
         self.returns: dict[str, float] = {}
@@ -90,12 +91,25 @@ class EpisodeLedger:
         return sum(rewards) / len(rewards) if rewards else math.nan
 
     def source_rate_gap(self, source: int = 0) -> float:
-        """Source `source`'s reward rate minus the target actor's (before the target actor
-        acted: the random warm-up's); +inf without evidence on either side."""
+        """Source `source`'s reward rate minus the target actor's; before the target actor
+        acted, the random warm-up's; before either (a warm-up the sources played throughout),
+        the best other source's (`compare_sources`; else none). +inf without evidence on
+        either side."""
         rate = self.reward_rate(source_actor_name(source))
-        other = self.reward_rate("target" if self.rewards["target"] else "random")
-        gap = rate - other
+        gap = rate - self._reference_rate(source)
         return math.inf if math.isnan(gap) else gap
+
+    def _reference_rate(self, source: int) -> float:
+        """What source `source` is measured against (`source_rate_gap`); NaN: nothing yet."""
+        for actor in ("target", "random"):
+            if self.rewards[actor]:
+                return self.reward_rate(actor)
+        others = [
+            self.reward_rate(source_actor_name(i))
+            for i in range(self.sources)
+            if self.compare_sources and i != source and self.rewards[source_actor_name(i)]
+        ]
+        return max(others) if others else math.nan
 
     def best_source(self) -> int:
         """The source with the largest measured reward rate (source 0 without evidence)."""

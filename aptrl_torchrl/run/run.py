@@ -163,7 +163,10 @@ class Run:
         self.acting_index = 0
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
         # who acted in the training episodes, and their returns
-        self.ledger = EpisodeLedger(sources=getattr(loss, "num_sources", 1))
+        self.ledger = EpisodeLedger(
+            sources=getattr(loss, "num_sources", 1),
+            compare_sources=settings.rate_reference == "sources",
+        )
         # APT-RL's source floor (`RunSettings.source_floor`): None where off
         self.source_floor: SourceFloor | None = None
         if settings.source_floor:

@@ -27,6 +27,10 @@ INIT_TARGETS = ("scratch", "source", "guarded")
 FLOOR_CRITICS = ("best", "trained")
 # what a config saved before `source_floor_critic` existed ran: the floor's first form
 FLOOR_CRITIC_BEFORE_OPTION = "best"
+# what a source's reward rate is measured against before the target actor or random actions
+# played (`RunSettings.rate_reference`), and what a config saved before the option ran
+RATE_REFERENCES = ("sources", "none")
+RATE_REFERENCE_BEFORE_OPTION = "none"
 
 
 def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:
@@ -187,6 +191,12 @@ class RunSettings:
     began; an actor kept before (the warm-up's unchanged source) comes back alone, and its
     critic keeps what it learnt rather than returning to its untrained start. ``"best"``
     (the floor's first form): the one of the best episode, whenever that was.
+
+    `rate_reference` (APT-RL only): what each source's recent reward per step is measured
+    against (`EpisodeLedger.source_rate_gap`: the return guard, `deploy="returns"`,
+    `behaviour="guarded"`) before the target actor or random actions have played, as after a
+    warm-up the sources played throughout. ``"sources"`` (default, design section 20): the
+    best other source's; ``"none"``: nothing, each source unchecked until then.
     """
 
     task: str
@@ -202,9 +212,11 @@ class RunSettings:
     init_target: str = "scratch"
     source_floor: bool = False
     source_floor_critic: str = "trained"
+    rate_reference: str = "sources"
 
     def __post_init__(self) -> None:
         _choice("deploy", self.deploy, DEPLOYS)
+        _choice("rate_reference", self.rate_reference, RATE_REFERENCES)
         _choice("init_target", self.init_target, INIT_TARGETS)
         _choice("source_floor_critic", self.source_floor_critic, FLOOR_CRITICS)
         first = self.collect.first_update

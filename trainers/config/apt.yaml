@@ -68,6 +68,10 @@ source_floor_critic: trained # the source critic that comes back with its best a
                           # (the best episode's after updates began; before, the actor comes
                           # back alone and its critic keeps what it learnt; design section 19)
                           # | best (that episode's, even the untrained one of the warm-up)
+rate_reference: sources   # what a source's reward per step is measured against (return guard,
+                          # deploy=returns, behaviour=guarded) before the target actor or random
+                          # actions played: sources (the best other source's; design section
+                          # 20) | none (nothing: unchecked until then)
 eval:
   interval: 2000          # frames between evaluations
 

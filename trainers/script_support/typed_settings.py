@@ -22,7 +22,7 @@ from aptrl_torchrl.run import (
     SACSettings,
 )
 from aptrl_torchrl.run.loggers import BACKENDS
-from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION
+from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION, RATE_REFERENCE_BEFORE_OPTION
 from aptrl_torchrl.tasks import get_task, register_tasks
 
 # APTLoss options under `loss:` (trainers/config/apt.yaml)
@@ -53,6 +53,7 @@ OPTIONS_BEFORE = {
     "init_target": "scratch",
     "source_floor": False,
     "source_floor_critic": FLOOR_CRITIC_BEFORE_OPTION,
+    "rate_reference": RATE_REFERENCE_BEFORE_OPTION,
 }
 _ABSENT = object()
 
@@ -180,6 +181,7 @@ def run_settings(
         init_target=apt.init_target if apt else "scratch",
         source_floor=bool(apt.source_floor) if apt else False,
         source_floor_critic=apt.source_floor_critic if apt else FLOOR_CRITIC_BEFORE_OPTION,
+        rate_reference=apt.rate_reference if apt else "sources",
     )
 
 

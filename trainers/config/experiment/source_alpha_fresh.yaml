@@ -18,6 +18,12 @@ frames: 15000
 seeds: [500, 501, 502, 503, 504]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+algorithms:
+  apt_multi:                # reduced_scale's, run before `rate_reference` existed: with no random
+    script: apt             # warm-up frames its sources went unmeasured until the target acted
+    overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
+                rate_reference=none, tau.mode=off, collector.init_random_frames=2000,
+                eval.interval=1500]
 grid:                       # launch order: reward T1's cells, then damping T4's
   - tasks: [halfcheetah/reward/T1]
     algorithms: [apt_backward, finetune_backward]
