@@ -137,6 +137,7 @@ overrides:
 - progress_bar=false
 script_overrides:
   apt:
+  - preset=design19_default
   - source_floor_critic=best
 grid:
 - tasks:

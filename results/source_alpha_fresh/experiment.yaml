@@ -103,6 +103,7 @@ algorithms:
     script: apt
     overrides:
     - source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]
+    - rate_reference=none
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
