@@ -104,10 +104,12 @@ class EpisodeLedger:
         for actor in ("target", "random"):
             if self.rewards[actor]:
                 return self.reward_rate(actor)
+        if not self.compare_sources:
+            return math.nan
         others = [
             self.reward_rate(source_actor_name(i))
             for i in range(self.sources)
-            if self.compare_sources and i != source and self.rewards[source_actor_name(i)]
+            if i != source and self.rewards[source_actor_name(i)]
         ]
         return max(others) if others else math.nan
 
