@@ -466,3 +466,67 @@ def test_an_adversarial_source_is_not_copied_into_the_target_actor(tmp_path):
     with pytest.raises(ValueError, match="no source actor"):
         sac_loss, sac_actor = build_sac_loss(env, SAC)
         Run(guarded, tmp_path / "sac", sac_loss, sac_actor, env=env)
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_with_probes_the_best_source_plays_the_rest_of_the_warm_up(tmp_path, fast):
+    """Two sources (constant actions -0.5 then 0.5; on damping T1 the forward 0.5 earns more),
+    `source_frames=200`, `source_probe_frames=50`: frames 0-49 are source 0's, 50-99 source
+    1's, 100-199 the better one's (source 1); each probe ends truncated, and so does the
+    warm-up's last episode, so the actor after it starts from a reset."""
+    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((-0.5, 0.5))]
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, sources, SAC, sync_source=False)
+    collect = CollectSettings(
+        250, 50, init_random_frames=200, source_frames=200, source_probe_frames=50
+    )
+    run_settings = replace(settings(0), collect=collect, optim=OptimSettings(utd=0))
+    run = Run(run_settings, tmp_path / "apt", loss, actor, env=env, source_actor=loss.source_actors)
+    Driver([make_updater([run], fast)], progress_bar=False).train()
+    frames = run.buffer.storage._storage[:250]
+    actions = frames["action"]
+    probe_rates = [frames["next", "reward"][b : b + 50].mean().item() for b in (0, 50)]
+    assert probe_rates[1] > probe_rates[0]  # the forward source earns more per step
+    assert (actions[:50] + 0.5).abs().max() < 0.05  # source 0's probe
+    assert (actions[50:200] - 0.5).abs().max() < 0.05  # source 1's probe and the rest
+    truncated = frames["next", "truncated"].reshape(-1)
+    assert truncated.nonzero().reshape(-1).tolist() == [49, 99, 199]
+    assert frames["is_init"].reshape(-1).nonzero().reshape(-1).tolist() == [0, 50, 100, 200]
+    assert run.ledger.best_source() == 1
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_the_probes_choice_survives_a_resume(tmp_path, fast):
+    """The source chosen after the probes is `run.acting_index`, saved with the run: a run
+    reloaded after the probes goes on with it, whatever the ledger's rates say by then."""
+    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((-0.5, 0.5))]
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, sources, SAC, sync_source=False)
+    collect = CollectSettings(
+        250, 50, init_random_frames=200, source_frames=200, source_probe_frames=50
+    )
+    run = Run(
+        replace(settings(0), collect=collect),
+        tmp_path / "apt",
+        loss,
+        actor,
+        env=env,
+        source_actor=loss.source_actors,
+    )
+    run.acting_index = 1
+    state = run.state_dict()
+    run.acting_index = 0
+    run.load_state_dict(state)
+    updater = make_updater([run], fast)
+    run.frames = 150  # after the probes, within the warm-up
+    action = updater.act(run.env.reset().unsqueeze(0))["action"]
+    assert (action - 0.5).abs().max() < 0.05  # source 1, kept
+
+
+def test_probes_must_fit_the_batches():
+    """A probe that ends within a batch is refused: its rewards would not be in yet when the
+    best source is chosen."""
+    with pytest.raises(ValueError, match="multiple of frames_per_batch"):
+        CollectSettings(1000, 50, init_random_frames=200, source_frames=200, source_probe_frames=60)
+    with pytest.raises(ValueError, match="source_probe_frames"):
+        CollectSettings(1000, 50, init_random_frames=200, source_probe_frames=0)

@@ -93,9 +93,11 @@ class OptimSettings:
 class CollectSettings:
     """Frames: the budget, one batch between two update rounds, the warm-up, and the frame of
     the first update (`learning_starts`; None: the end of the warm-up). APT-RL acts with its
-    source actor for the first `source_frames` frames of the warm-up, at random for the rest
-    (several sources: one equal block each, source 0 first, each block from a reset); other
-    learners act at random throughout it.
+    source actor for the first `source_frames` frames of the warm-up, at random for the rest;
+    other learners act at random throughout it. Several sources share those frames: one equal
+    block each, source 0 first, each block from a reset; or (`source_probe_frames`) a probe of
+    that many frames each, from a reset, then the source of the largest probe reward per step
+    for the rest (docs/design.md section 21).
 
     `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
     paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the
@@ -110,6 +112,7 @@ class CollectSettings:
     init_random_frames: int = 5000
     learning_starts: int | None = None
     source_frames: int = 0
+    source_probe_frames: int | None = None
     behaviour: str = "target"
 
     def __post_init__(self) -> None:
@@ -123,6 +126,14 @@ class CollectSettings:
                 f"source_frames ({self.source_frames}) are part of the warm-up and cannot "
                 f"exceed init_random_frames ({self.init_random_frames})."
             )
+        probe = self.source_probe_frames
+        if probe is not None:
+            _positive("source_probe_frames", probe)
+            if probe % self.frames_per_batch:  # the probes' rewards are in when the best is chosen
+                raise ValueError(
+                    f"source_probe_frames ({probe}) must be a multiple of frames_per_batch "
+                    f"({self.frames_per_batch})."
+                )
 
     @property
     def first_update(self) -> int:

@@ -143,22 +143,40 @@ class _OffPolicy:
         apt = all(isinstance(run.loss, APTLoss) for run in runs)
         self.source_warmup = first.collect.source_frames if apt else 0  # others: all random
         self.warmup_sources = runs[0].loss.num_sources if apt else 0
+        probe = first.collect.source_probe_frames
+        fits = probe is not None and self.warmup_sources * probe < self.source_warmup
+        self.source_probe = probe if fits and self.warmup_sources > 1 else None
         self.spec = runs[0].env.action_spec
         self._batch_frames = 0  # frames acted in the batch being collected
 
     def warming_up(self) -> bool:
         return self.runs[0].frames < self.warmup
 
-    def _warmup_block(self, frame: int) -> int:
+    def _warmup_block(self, frame: int) -> int | None:
         """The source that acts at frame `frame` of the warm-up's `source_frames`: with S
-        sources, S equal blocks, source 0 first."""
-        return frame * self.warmup_sources // self.source_warmup
+        sources, S equal blocks, source 0 first; with probes (`source_probe_frames`), S probes,
+        source 0 first, then None: each run's best source by its probes (`_warmup_source`)."""
+        if self.source_probe is None:
+            return frame * self.warmup_sources // self.source_warmup
+        block = frame // self.source_probe
+        return block if block < self.warmup_sources else None
+
+    def _warmup_source(self, run: Run, frame: int) -> int:
+        """`_warmup_block` for one run: after the probes, the source of the largest probe
+        reward per step (`EpisodeLedger.best_source`), chosen at the first frame after them and
+        kept in `run.acting_index` (the source that acts, saved with the run)."""
+        block = self._warmup_block(frame)
+        if block is not None:
+            return block
+        if frame == self.warmup_sources * self.source_probe:
+            run.acting_index = run.ledger.best_source()
+        return run.acting_index
 
     def warmup_actions(self, tensordict: TensorDictBase) -> Tensor:
         """The warm-up's actions [K, A]: APT-RL's source actor mu_psi for the first
         `source_frames` frames (sampled, before any update), then uniform in the box. With
-        several sources, each acts for one block of those frames (`_warmup_block`), each
-        block from a reset (`ends_episodes`)."""
+        several sources, each acts for one block of those frames, or a probe then the best
+        (`_warmup_source`), each block or probe from a reset (`ends_episodes`)."""
         frames = self.runs[0].frames + self._batch_frames
         self._batch_frames += 1
         if frames >= self.source_warmup:
@@ -168,7 +186,7 @@ class _OffPolicy:
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
-                i = self._warmup_block(frames)
+                i = self._warmup_source(run, frames)
                 run.ledger.acted(source_actor_name(i))
                 with run.rng.active():
                     source = run.loss.source_actors[i]
@@ -233,14 +251,18 @@ class _OffPolicy:
 
     def ends_episodes(self) -> bool:
         """With several sources: True where the next warm-up frame starts another source's
-        block, so that the driver truncates the runs' episodes there and every source's block
-        starts from a reset. A source's warm-up reward rate (`EpisodeLedger`), which picks the
-        deployed source, is then measured from the states that source meets alone, not from
-        the gait the previous source left (which made a helpful source earn less than random
-        actions on one seed). One source: never (its block is the episode's start)."""
-        frame = self.runs[0].frames + self._batch_frames
-        if self.warmup_sources < 2 or not 0 < frame < self.source_warmup:
+        block or probe, so that the driver truncates the runs' episodes there and every block
+        or probe starts from a reset (with probes, the warm-up's end too). A source's warm-up
+        reward rate (`EpisodeLedger`), which picks the deployed source, is then measured from
+        the states that source meets alone, not from the gait the previous source left (which
+        made a helpful source earn less than random actions on one seed). One source: never
+        (its block is the episode's start)."""
+        frame = self.runs[0].frames + self._batch_frames  # the next frame, in the warm-up
+        warmup_acted = self._batch_frames > 0  # this batch's last frame was the warm-up's
+        if self.warmup_sources < 2 or not warmup_acted or not 0 < frame <= self.source_warmup:
             return False
+        if frame == self.source_warmup:  # with probes the best source's last episode ends with
+            return self.source_probe is not None  # its frames: the next actor starts afresh
         return self._warmup_block(frame) != self._warmup_block(frame - 1)
 
     def observe(self, batch: TensorDictBase) -> None:

@@ -48,6 +48,7 @@ OPTIONS_BEFORE = {
     "loss.source_choice": "all",
     "loss.source_alpha": "shared",
     "collector.source_frames": 0,
+    "collector.source_probe_frames": None,
     "collector.behaviour": "target",
     "deploy": "target",
     "init_target": "scratch",
@@ -162,6 +163,7 @@ def run_settings(
             init_random_frames=cfg.collector.init_random_frames,
             learning_starts=cfg.collector.get("learning_starts"),
             source_frames=source_frames(cfg.collector),
+            source_probe_frames=apt.collector.source_probe_frames if apt else None,
             behaviour=behaviour,
         ),
         optim=OptimSettings(
