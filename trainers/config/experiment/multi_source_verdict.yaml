@@ -28,3 +28,5 @@ grid:                       # launch order: the single-source APT-RL cells, SAC,
     algorithms: [finetune_backward]
   - tasks: [halfcheetah/damping/T4]
     algorithms: [finetune]
+  - tasks: [halfcheetah/reward/T1]  # one adversarial source (design 21, rule 4)
+    algorithms: [apt]
