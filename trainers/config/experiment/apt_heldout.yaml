@@ -14,10 +14,11 @@ frames: 15000
 seeds: [100, 101, 102, 103, 104]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
-script_overrides:          # made before the source floor became the default (design 18)
+# Made before the source floor became the default (design 18) and before design 20's default
+# (each source its own temperature, the whole warm-up acted by the source):
+# preset=design19_default, a cell's own preset replacing it.
+script_overrides:
   apt: [preset=design19_default, source_floor=false]
-# and before design 20's default (each source its own temperature, the whole warm-up
-# acted by the source): preset=design19_default, a cell's own preset replacing it
 grid:                       # launch order: the baselines and the default, then the readings
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T2, halfcheetah/damping/T4,
             halfcheetah/reward/T1]

@@ -15,10 +15,11 @@ frames: 15000
 seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # these seeds chose defaults (docs/design.md sections 10, 13)
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
-script_overrides:          # made before the source floor became the default (design 18)
+# Made before the source floor became the default (design 18) and before design 20's default
+# (each source its own temperature, the whole warm-up acted by the source):
+# preset=design19_default, a cell's own preset replacing it.
+script_overrides:
   apt: [preset=design19_default, source_floor=false]
-# and before design 20's default (each source its own temperature, the whole warm-up
-# acted by the source): preset=design19_default, a cell's own preset replacing it
 algorithms:
   apt:                     # the default before design 13 (halfcheetah_slice1's apt)
     script: apt

@@ -13,10 +13,11 @@ frames: 15000
 seeds: [0, 1, 2, 3, 4]
 seeds_role: selection      # the seeds the default was chosen on: the fix's effect, no verdict
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
-script_overrides:          # made before the source floor became the default (design 18)
+# Made before the source floor became the default (design 18) and before design 20's default
+# (each source its own temperature, the whole warm-up acted by the source):
+# preset=design19_default, a cell's own preset replacing it.
+script_overrides:
   apt: [preset=design19_default, source_floor=false]
-# and before design 20's default (each source its own temperature, the whole warm-up
-# acted by the source): preset=design19_default, a cell's own preset replacing it
 grid:
   - tasks: [halfcheetah/damping/T4, halfcheetah/reward/T1]
     algorithms: [apt]

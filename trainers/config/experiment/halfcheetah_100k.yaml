@@ -14,10 +14,12 @@ seeds: [200, 201, 202, 203, 204]
 seeds_role: held-out       # they chose nothing
 overrides: [eval.episodes=5, eval.interval=5000, wandb.mode=disabled, logger=csv,
             progress_bar=false]
-script_overrides:          # its apt damping T1 cell ran before `trained` became the floor's
-  apt: [preset=design19_default, source_floor_critic=best]   # critic default (design 19): every apt cell stays alike
-# and before design 20's default (each source its own temperature, the whole warm-up
-# acted by the source): preset=design19_default, a cell's own preset replacing it
+# Its apt damping T1 cell ran before `trained` became the floor's critic default (design 19)
+# and before design 20's default (each source its own temperature, the whole warm-up acted by
+# the source). Every apt cell stays alike: preset=design19_default (a cell's own preset
+# replacing it) and source_floor_critic=best.
+script_overrides:
+  apt: [preset=design19_default, source_floor_critic=best]
 algorithms:                # reduced_scale.yaml's commands with evaluations every 5k frames
   sac:
     script: sac

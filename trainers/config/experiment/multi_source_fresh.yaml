@@ -16,10 +16,11 @@ frames: 15000
 seeds: [300, 301, 302, 303, 304]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
-script_overrides:          # made before `trained` became the floor's critic default (design 19)
+# Made before `trained` became the floor's critic default (design 19) and before design 20's
+# default (each source its own temperature, the whole warm-up acted by the source):
+# preset=design19_default, a cell's own preset replacing it.
+script_overrides:
   apt: [preset=design19_default, source_floor_critic=best]
-# and before design 20's default (each source its own temperature, the whole warm-up
-# acted by the source): preset=design19_default, a cell's own preset replacing it
 grid:                       # launch order: reward T1's cells, then damping T4's
   - tasks: [halfcheetah/reward/T1]
     algorithms: [apt_multi, apt_backward, sac, finetune_backward]

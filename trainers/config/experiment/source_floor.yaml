@@ -15,10 +15,11 @@ frames: 15000
 seeds: [100, 101, 102, 103, 104]
 seeds_role: selection      # they saw the collapse the floor is for: no verdict
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
-script_overrides:          # made before `trained` became the floor's critic default (design 19)
+# Made before `trained` became the floor's critic default (design 19) and before design 20's
+# default (each source its own temperature, the whole warm-up acted by the source):
+# preset=design19_default, a cell's own preset replacing it.
+script_overrides:
   apt: [preset=design19_default, source_floor_critic=best]
-# and before design 20's default (each source its own temperature, the whole warm-up
-# acted by the source): preset=design19_default, a cell's own preset replacing it
 algorithms:
   apt_backward_floor:      # reduced_scale's apt_backward with the source floor
     script: apt
