@@ -48,7 +48,7 @@ collector:
   source_frames: ${.init_random_frames} # the first this many of them act with the source
                           # actor: all of them (docs/design.md section 20) | null: the first half
                           # | 0: all random (sections 10)
-  source_probe_frames: null # several sources: null, one equal block of the source frames each
+  source_probe_frames: 250 # several sources: null, one equal block of the source frames each
                           # | N: a probe of N frames each, then the source of the largest
                           # probe reward per step for the rest (docs/design.md section 21)
   behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the

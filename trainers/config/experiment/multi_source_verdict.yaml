@@ -17,6 +17,10 @@ frames: 15000
 seeds: [600, 601, 602, 603, 604]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+# Made before design 21's default (several sources: a probe each, then the best): the
+# equal blocks pinned, a cell's own value replacing it.
+script_overrides:
+  apt: [collector.source_probe_frames=null]
 grid:                       # launch order: the single-source APT-RL cells, SAC, fine-tuning
   - tasks: [halfcheetah/reward/T1]
     algorithms: [apt_backward]

@@ -18,6 +18,10 @@ frames: 15000
 seeds: [500, 501, 502, 503, 504]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+# Made before design 21's default (several sources: a probe each, then the best): the
+# equal blocks pinned, a cell's own value replacing it.
+script_overrides:
+  apt: [collector.source_probe_frames=null]
 algorithms:
   apt_multi:                # reduced_scale's, run before `rate_reference` existed: with no random
     script: apt             # warm-up frames its sources went unmeasured until the target acted

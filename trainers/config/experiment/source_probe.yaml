@@ -15,6 +15,10 @@ frames: 15000
 seeds: [500, 501, 502, 503, 504]
 seeds_role: selection      # they found the gap: they choose
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+# Made before design 21's default (several sources: a probe each, then the best): the
+# equal blocks pinned, a cell's own value replacing it.
+script_overrides:
+  apt: [collector.source_probe_frames=null]
 algorithms:
   apt_multi_probe:
     script: apt

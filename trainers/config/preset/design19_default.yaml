@@ -7,3 +7,4 @@ loss:
   source_alpha: shared
 collector:
   source_frames: null     # half of the warm-up
+  source_probe_frames: null # several sources: one equal block each

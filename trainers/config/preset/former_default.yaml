@@ -9,6 +9,7 @@ loss:
   source_alpha: shared
 collector:
   source_frames: null     # half of the warm-up
+  source_probe_frames: null # several sources: one equal block each
   behaviour: target
 deploy: target
 init_target: scratch

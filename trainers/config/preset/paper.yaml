@@ -16,6 +16,7 @@ loss:
   return_guard: false
 collector:
   source_frames: 0
+  source_probe_frames: null # several sources: one equal block each
   behaviour: target
 deploy: target
 init_target: scratch
