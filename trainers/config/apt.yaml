@@ -48,9 +48,9 @@ collector:
   source_frames: ${.init_random_frames} # the first this many of them act with the source
                           # actor: all of them (docs/design.md section 20) | null: the first half
                           # | 0: all random (sections 10)
-  source_probe_frames: 250 # several sources: null, one equal block of the source frames each
-                          # | N: a probe of N frames each, then the source of the largest
-                          # probe reward per step for the rest (docs/design.md section 21)
+  source_probe_frames: 250 # several sources: a probe of this many frames each, then the
+                          # source of the largest probe reward per step for the rest
+                          # (docs/design.md section 21) | null: one equal block each
   behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the
                           # source if A_S - A_T > 0) | guarded (worth, and the source
                           # earned at least the target actor's reward per step) | target

@@ -61,7 +61,7 @@ apt_backward:             # from the backward HalfCheetah source alone (trained 
   script: apt
   overrides: [source=checkpoints/halfcheetah_backward_source.pt, tau.mode=off,
               collector.init_random_frames=2000, eval.interval=1500]
-apt_multi:                # from both sources: each its own critic and beta_i (the source-acted warm-up shared)
+apt_multi:                # both sources, own critics and beta_i; warm-up: a probe each, then the best
   script: apt
   overrides: ["source=[checkpoints/halfcheetah_source.pt,checkpoints/halfcheetah_backward_source.pt]",
               tau.mode=off, collector.init_random_frames=2000, eval.interval=1500]
