@@ -97,7 +97,8 @@ class CollectSettings:
     other learners act at random throughout it. Several sources share those frames: one equal
     block each, source 0 first, each block from a reset; or (`source_probe_frames`) a probe of
     that many frames each, from a reset, then the source of the largest probe reward per step
-    for the rest (docs/design.md section 21).
+    for the rest, the warm-up's last episode cut at its end (docs/design.md section 21; probes
+    that would fill the source frames give the equal blocks).
 
     `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
     paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the
