@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 from dataclasses import replace
@@ -497,7 +498,7 @@ def test_with_probes_the_best_source_plays_the_rest_of_the_warm_up(tmp_path, fas
 
 @pytest.mark.parametrize("fast", [True, False])
 def test_the_probes_choice_survives_a_resume(tmp_path, fast):
-    """The source chosen after the probes is `run.acting_index`, saved with the run: a run
+    """The source chosen after the probes is `run.warmup_actor`, saved with the run: a run
     reloaded after the probes goes on with it, whatever the ledger's rates say by then."""
     sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((-0.5, 0.5))]
     env = make_env(TASK, seed=0)
@@ -513,9 +514,9 @@ def test_the_probes_choice_survives_a_resume(tmp_path, fast):
         env=env,
         source_actor=loss.source_actors,
     )
-    run.acting_index = 1
+    run.warmup_actor = 1
     state = run.state_dict()
-    run.acting_index = 0
+    run.warmup_actor = 0
     run.load_state_dict(state)
     updater = make_updater([run], fast)
     run.frames = 150  # after the probes, within the warm-up
@@ -530,3 +531,69 @@ def test_probes_must_fit_the_batches():
         CollectSettings(1000, 50, init_random_frames=200, source_frames=200, source_probe_frames=60)
     with pytest.raises(ValueError, match="source_probe_frames"):
         CollectSettings(1000, 50, init_random_frames=200, source_probe_frames=0)
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_a_random_probe_measures_one_source_and_plays_the_rest_if_it_earns_more(tmp_path, fast):
+    """One source (constant action 0.5), `random_probe`: frames 0-49 are the source's, 50-99
+    uniform at random, 100-199 whichever earned more per step in its probe; the random
+    frames give the return guard a reference before the target actor acts."""
+    source = constant_source(tmp_path / "s.pt", 0.5)
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, source, SAC, sync_source=False)
+    collect = CollectSettings(
+        250,
+        50,
+        init_random_frames=200,
+        source_frames=200,
+        source_probe_frames=50,
+        random_probe=True,
+    )
+    run_settings = replace(settings(0), collect=collect, optim=OptimSettings(utd=0))
+    run = Run(
+        run_settings, tmp_path / "apt", loss, actor, env=env, source_actor=loss.source_actor_network
+    )
+    Driver([make_updater([run], fast)], progress_bar=False).train()
+    frames = run.buffer.storage._storage[:250]
+    actions, rewards = frames["action"], frames["next", "reward"]
+    assert (actions[:50] - 0.5).abs().max() < 0.05  # the source's probe
+    assert (actions[50:100] - 0.5).abs().max() > 0.5  # random actions' probe
+    source_won = rewards[:50].mean() >= rewards[50:100].mean()
+    rest_is_source = bool((actions[100:200] - 0.5).abs().max() < 0.05)
+    assert rest_is_source == bool(source_won)
+    assert run.warmup_actor == (0 if source_won else 1)
+    assert frames["is_init"].reshape(-1).nonzero().reshape(-1).tolist() == [0, 50, 100, 200]
+    assert math.isfinite(run.ledger.source_rate_gap(0))  # measured against the random frames
+
+
+def test_the_best_candidate_is_random_actions_where_they_earned_more(tmp_path):
+    """`_best_candidate`: with `random_probe` the random actions (candidate S) win where their
+    probe earned more per step than every source's; without it the best source does."""
+    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((-0.5, 0.5))]
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, sources, SAC, sync_source=False)
+    collect = CollectSettings(
+        1000,
+        50,
+        init_random_frames=500,
+        source_frames=500,
+        source_probe_frames=50,
+        random_probe=True,
+    )
+    run = Run(
+        replace(settings(0), collect=collect),
+        tmp_path / "apt",
+        loss,
+        actor,
+        env=env,
+        source_actor=loss.source_actors,
+    )
+    updater = make_updater([run])
+    for actor_name, rate in (("source", -2.0), ("source1", 1.0), ("random", 3.0)):
+        run.ledger.rewards[actor_name].extend([rate] * 50)
+    assert updater._best_candidate(run) == 2  # random actions
+    run.ledger.rewards["random"].clear()
+    run.ledger.rewards["random"].extend([0.5] * 50)
+    assert updater._best_candidate(run) == 1  # the better source
+    with pytest.raises(ValueError, match="random_probe needs source_probe_frames"):
+        CollectSettings(1000, 50, init_random_frames=500, random_probe=True)

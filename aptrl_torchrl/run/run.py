@@ -161,6 +161,7 @@ class Run:
         self.source_betas: list[float] | None = None
         self.acting_source = False
         self.acting_index = 0
+        self.warmup_actor = 0  # with probes: the candidate that plays the rest of the warm-up
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
         # who acted in the training episodes, and their returns
         self.ledger = EpisodeLedger(
@@ -448,6 +449,7 @@ class Run:
                 "source_betas": self.source_betas,
                 "acting_source": self.acting_source,
                 "acting_index": self.acting_index,
+                "warmup_actor": self.warmup_actor,
                 "acted": dict(self.acted),
                 "ledger": self.ledger.state_dict(),
                 "target_from_source": self.target_from_source,
@@ -484,6 +486,7 @@ class Run:
                 worths = [choice["source_worth"]]
             self.source_worths, self.acting_source = worths, choice["acting_source"]
             self.acting_index = choice.get("acting_index", 0)
+            self.warmup_actor = choice.get("warmup_actor", 0)
             self.source_betas = choice.get("source_betas")
             self.acted = dict(choice["acted"])
             self.ledger.load_state_dict(choice["ledger"])

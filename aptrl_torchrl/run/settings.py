@@ -98,7 +98,10 @@ class CollectSettings:
     block each, source 0 first, each block from a reset; or (`source_probe_frames`) a probe of
     that many frames each, from a reset, then the source of the largest probe reward per step
     for the rest, the warm-up's last episode cut at its end (docs/design.md section 21; probes
-    that would fill the source frames give the equal blocks).
+    that would fill the source frames give the equal blocks). `random_probe`: uniform random
+    actions are one more candidate, probed after the sources (one source too), and play the
+    rest if they earned more per step than every source; their frames then measure what a
+    source earns before the target actor acts (the return guard's reference).
 
     `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
     paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the
@@ -114,6 +117,7 @@ class CollectSettings:
     learning_starts: int | None = None
     source_frames: int = 0
     source_probe_frames: int | None = None
+    random_probe: bool = False
     behaviour: str = "target"
 
     def __post_init__(self) -> None:
@@ -128,6 +132,8 @@ class CollectSettings:
                 f"exceed init_random_frames ({self.init_random_frames})."
             )
         probe = self.source_probe_frames
+        if self.random_probe and probe is None:
+            raise ValueError("random_probe needs source_probe_frames, the probes' length.")
         if probe is not None:
             _positive("source_probe_frames", probe)
             if probe % self.frames_per_batch:  # the probes' rewards are in when the best is chosen

@@ -143,9 +143,12 @@ class _OffPolicy:
         apt = all(isinstance(run.loss, APTLoss) for run in runs)
         self.source_warmup = first.collect.source_frames if apt else 0  # others: all random
         self.warmup_sources = runs[0].loss.num_sources if apt else 0
+        self.random_probe = apt and first.collect.random_probe  # random actions: candidate S
+        candidates = self.warmup_sources + int(self.random_probe)
         probe = first.collect.source_probe_frames
-        fits = probe is not None and self.warmup_sources * probe < self.source_warmup
-        self.source_probe = probe if fits and self.warmup_sources > 1 else None
+        fits = probe is not None and candidates > 1 and candidates * probe < self.source_warmup
+        self.source_probe = probe if fits else None
+        self.warmup_candidates = candidates if fits else self.warmup_sources
         self.spec = runs[0].env.action_spec
         self._batch_frames = 0  # frames acted in the batch being collected
 
@@ -154,23 +157,34 @@ class _OffPolicy:
 
     def _warmup_block(self, frame: int) -> int | None:
         """The source that acts at frame `frame` of the warm-up's `source_frames`: with S
-        sources, S equal blocks, source 0 first; with probes (`source_probe_frames`), S probes,
-        source 0 first, then None: each run's best source by its probes (`_warmup_source`)."""
+        sources, S equal blocks, source 0 first; with probes (`source_probe_frames`), one probe
+        per candidate (the sources, then random actions as candidate S where `random_probe`),
+        then None: each run's best candidate by its probes (`_warmup_source`)."""
         if self.source_probe is None:
             return frame * self.warmup_sources // self.source_warmup
         block = frame // self.source_probe
-        return block if block < self.warmup_sources else None
+        return block if block < self.warmup_candidates else None
 
     def _warmup_source(self, run: Run, frame: int) -> int:
-        """`_warmup_block` for one run: after the probes, the source of the largest probe
-        reward per step (`EpisodeLedger.best_source`), chosen at the first frame after them and
-        kept in `run.acting_index` (the source that acts, saved with the run)."""
+        """`_warmup_block` for one run: after the probes, its best candidate
+        (`_best_candidate`), chosen at the first frame after them and kept in
+        `run.warmup_actor` (saved with the run)."""
         block = self._warmup_block(frame)
         if block is not None:
             return block
-        if frame == self.warmup_sources * self.source_probe:
-            run.acting_index = run.ledger.best_source()
-        return run.acting_index
+        if frame == self.warmup_candidates * self.source_probe:
+            run.warmup_actor = self._best_candidate(run)
+        return run.warmup_actor
+
+    def _best_candidate(self, run: Run) -> int:
+        """The source of the largest probe reward per step (`EpisodeLedger.best_source`), or
+        S (random actions, `random_probe`) where those earned more per step."""
+        best = run.ledger.best_source()
+        if self.random_probe:
+            rate = run.ledger.reward_rate(source_actor_name(best))
+            if run.ledger.reward_rate("random") > rate:
+                return self.warmup_sources
+        return best
 
     def warmup_actions(self, tensordict: TensorDictBase) -> Tensor:
         """The warm-up's actions [K, A]: APT-RL's source actor mu_psi for the first
@@ -187,6 +201,10 @@ class _OffPolicy:
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
                 i = self._warmup_source(run, frames)
+                if i == self.warmup_sources:  # random actions' probe, or the rest they won
+                    run.ledger.acted("random")
+                    actions.append(random_actions([run], self.spec)[0])
+                    continue
                 run.ledger.acted(source_actor_name(i))
                 with run.rng.active():
                     source = run.loss.source_actors[i]
@@ -250,16 +268,16 @@ class _OffPolicy:
         return gaps[0] if sources == 1 else gaps
 
     def ends_episodes(self) -> bool:
-        """With several sources: True where the next warm-up frame starts another source's
-        block or probe, so that the driver truncates the runs' episodes there and every block
-        or probe starts from a reset (with probes, the warm-up's end too). A source's warm-up
-        reward rate (`EpisodeLedger`), which picks the deployed source, is then measured from
-        the states that source meets alone, not from the gait the previous source left (which
-        made a helpful source earn less than random actions on one seed). One source: never
-        (its block is the episode's start)."""
+        """With several warm-up candidates (sources, or a random probe): True where the next
+        warm-up frame starts another block or probe, so that the driver truncates the runs'
+        episodes there and every block or probe starts from a reset (with probes, the warm-up's
+        end too). A source's warm-up reward rate (`EpisodeLedger`), which picks the deployed
+        source, is then measured from the states that source meets alone, not from the gait
+        the previous source left (which made a helpful source earn less than random actions on
+        one seed). One source without probes: never (its block is the episode's start)."""
         frame = self.runs[0].frames + self._batch_frames  # the next frame, in the warm-up
         warmup_acted = self._batch_frames > 0  # this batch's last frame was the warm-up's
-        if self.warmup_sources < 2 or not warmup_acted or not 0 < frame <= self.source_warmup:
+        if self.warmup_candidates < 2 or not warmup_acted or not 0 < frame <= self.source_warmup:
             return False
         if frame == self.source_warmup:  # with probes the best source's last episode ends with
             return self.source_probe is not None  # its frames: the next actor starts afresh

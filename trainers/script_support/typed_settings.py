@@ -49,6 +49,7 @@ OPTIONS_BEFORE = {
     "loss.source_alpha": "shared",
     "collector.source_frames": 0,
     "collector.source_probe_frames": None,
+    "collector.random_probe": False,
     "collector.behaviour": "target",
     "deploy": "target",
     "init_target": "scratch",
@@ -164,6 +165,7 @@ def run_settings(
             learning_starts=cfg.collector.get("learning_starts"),
             source_frames=source_frames(cfg.collector),
             source_probe_frames=apt.collector.source_probe_frames if apt else None,
+            random_probe=bool(apt.collector.random_probe) if apt else False,
             behaviour=behaviour,
         ),
         optim=OptimSettings(
