@@ -16,6 +16,15 @@ seeds: [600, 601, 602, 603, 604]
 seeds_role: selection      # they found the defect: they choose
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 algorithms:
+  apt:                      # reduced_scale's, run before design 21's default: the equal blocks
+    script: apt             # (one source: no effect) pinned
+    overrides: [collector.source_probe_frames=null, tau.mode=off,
+                collector.init_random_frames=2000, eval.interval=1500]
+  apt_backward:
+    script: apt
+    overrides: [source=checkpoints/halfcheetah_backward_source.pt,
+                collector.source_probe_frames=null, tau.mode=off,
+                collector.init_random_frames=2000, eval.interval=1500]
   apt_random_probe:
     script: apt
     overrides: [collector.random_probe=true, tau.mode=off, collector.init_random_frames=2000,
