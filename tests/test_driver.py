@@ -469,20 +469,36 @@ def test_an_adversarial_source_is_not_copied_into_the_target_actor(tmp_path):
         Run(guarded, tmp_path / "sac", sac_loss, sac_actor, env=env)
 
 
+def probe_run(folder: Path, actions: tuple[float, ...], utd: float = 1.0, **collect) -> Run:
+    """An APT-RL run from constant-action sources (`actions`, one source each) with probes
+    in its warm-up (`CollectSettings` `collect`, 50 frames per batch)."""
+    paths = [constant_source(folder / f"s{i}.pt", a) for i, a in enumerate(actions)]
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, paths if len(paths) > 1 else paths[0], SAC, sync_source=False)
+    run_settings = replace(
+        settings(0),
+        collect=CollectSettings(frames_per_batch=50, **collect),
+        optim=OptimSettings(utd=utd),
+    )
+    sources = loss.source_actors if len(paths) > 1 else loss.source_actor_network
+    return Run(run_settings, folder / "apt", loss, actor, env=env, source_actor=sources)
+
+
 @pytest.mark.parametrize("fast", [True, False])
 def test_with_probes_the_best_source_plays_the_rest_of_the_warm_up(tmp_path, fast):
     """Two sources (constant actions -0.5 then 0.5; on damping T1 the forward 0.5 earns more),
     `source_frames=200`, `source_probe_frames=50`: frames 0-49 are source 0's, 50-99 source
     1's, 100-199 the better one's (source 1); each probe ends truncated, and so does the
     warm-up's last episode, so the actor after it starts from a reset."""
-    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((-0.5, 0.5))]
-    env = make_env(TASK, seed=0)
-    loss, actor = build_apt_loss(env, sources, SAC, sync_source=False)
-    collect = CollectSettings(
-        250, 50, init_random_frames=200, source_frames=200, source_probe_frames=50
+    run = probe_run(
+        tmp_path,
+        (-0.5, 0.5),
+        utd=0,
+        total_frames=250,
+        init_random_frames=200,
+        source_frames=200,
+        source_probe_frames=50,
     )
-    run_settings = replace(settings(0), collect=collect, optim=OptimSettings(utd=0))
-    run = Run(run_settings, tmp_path / "apt", loss, actor, env=env, source_actor=loss.source_actors)
     Driver([make_updater([run], fast)], progress_bar=False).train()
     frames = run.buffer.storage._storage[:250]
     actions = frames["action"]
@@ -500,19 +516,13 @@ def test_with_probes_the_best_source_plays_the_rest_of_the_warm_up(tmp_path, fas
 def test_the_probes_choice_survives_a_resume(tmp_path, fast):
     """The source chosen after the probes is `run.warmup_actor`, saved with the run: a run
     reloaded after the probes goes on with it, whatever the ledger's rates say by then."""
-    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((-0.5, 0.5))]
-    env = make_env(TASK, seed=0)
-    loss, actor = build_apt_loss(env, sources, SAC, sync_source=False)
-    collect = CollectSettings(
-        250, 50, init_random_frames=200, source_frames=200, source_probe_frames=50
-    )
-    run = Run(
-        replace(settings(0), collect=collect),
-        tmp_path / "apt",
-        loss,
-        actor,
-        env=env,
-        source_actor=loss.source_actors,
+    run = probe_run(
+        tmp_path,
+        (-0.5, 0.5),
+        total_frames=250,
+        init_random_frames=200,
+        source_frames=200,
+        source_probe_frames=50,
     )
     run.warmup_actor = 1
     state = run.state_dict()
@@ -538,20 +548,15 @@ def test_a_random_probe_measures_one_source_and_plays_the_rest_if_it_earns_more(
     """One source (constant action 0.5), `random_probe`: frames 0-49 are the source's, 50-99
     uniform at random, 100-199 whichever earned more per step in its probe; the random
     frames give the return guard a reference before the target actor acts."""
-    source = constant_source(tmp_path / "s.pt", 0.5)
-    env = make_env(TASK, seed=0)
-    loss, actor = build_apt_loss(env, source, SAC, sync_source=False)
-    collect = CollectSettings(
-        250,
-        50,
+    run = probe_run(
+        tmp_path,
+        (0.5,),
+        utd=0,
+        total_frames=250,
         init_random_frames=200,
         source_frames=200,
         source_probe_frames=50,
         random_probe=True,
-    )
-    run_settings = replace(settings(0), collect=collect, optim=OptimSettings(utd=0))
-    run = Run(
-        run_settings, tmp_path / "apt", loss, actor, env=env, source_actor=loss.source_actor_network
     )
     Driver([make_updater([run], fast)], progress_bar=False).train()
     frames = run.buffer.storage._storage[:250]
@@ -569,24 +574,14 @@ def test_a_random_probe_measures_one_source_and_plays_the_rest_if_it_earns_more(
 def test_the_best_candidate_is_random_actions_where_they_earned_more(tmp_path):
     """`_best_candidate`: with `random_probe` the random actions (candidate S) win where their
     probe earned more per step than every source's; without it the best source does."""
-    sources = [constant_source(tmp_path / f"s{i}.pt", a) for i, a in enumerate((-0.5, 0.5))]
-    env = make_env(TASK, seed=0)
-    loss, actor = build_apt_loss(env, sources, SAC, sync_source=False)
-    collect = CollectSettings(
-        1000,
-        50,
+    run = probe_run(
+        tmp_path,
+        (-0.5, 0.5),
+        total_frames=1000,
         init_random_frames=500,
         source_frames=500,
         source_probe_frames=50,
         random_probe=True,
-    )
-    run = Run(
-        replace(settings(0), collect=collect),
-        tmp_path / "apt",
-        loss,
-        actor,
-        env=env,
-        source_actor=loss.source_actors,
     )
     updater = make_updater([run])
     for actor_name, rate in (("source", -2.0), ("source1", 1.0), ("random", 3.0)):
