@@ -469,6 +469,15 @@ def test_an_adversarial_source_is_not_copied_into_the_target_actor(tmp_path):
         Run(guarded, tmp_path / "sac", sac_loss, sac_actor, env=env)
 
 
+# a 200-frame warm-up acted by the sources, in probes of 50 frames, then 50 frames after it
+PROBES_OF_50 = {
+    "total_frames": 250,
+    "init_random_frames": 200,
+    "source_frames": 200,
+    "source_probe_frames": 50,
+}
+
+
 def probe_run(folder: Path, actions: tuple[float, ...], utd: float = 1.0, **collect) -> Run:
     """An APT-RL run from constant-action sources (`actions`, one source each) with probes
     in its warm-up (`CollectSettings` `collect`, 50 frames per batch)."""
@@ -494,10 +503,7 @@ def test_with_probes_the_best_source_plays_the_rest_of_the_warm_up(tmp_path, fas
         tmp_path,
         (-0.5, 0.5),
         utd=0,
-        total_frames=250,
-        init_random_frames=200,
-        source_frames=200,
-        source_probe_frames=50,
+        **PROBES_OF_50,
     )
     Driver([make_updater([run], fast)], progress_bar=False).train()
     frames = run.buffer.storage._storage[:250]
@@ -519,10 +525,7 @@ def test_the_probes_choice_survives_a_resume(tmp_path, fast):
     run = probe_run(
         tmp_path,
         (-0.5, 0.5),
-        total_frames=250,
-        init_random_frames=200,
-        source_frames=200,
-        source_probe_frames=50,
+        **PROBES_OF_50,
     )
     run.warmup_actor = 1
     state = run.state_dict()
@@ -552,10 +555,7 @@ def test_a_random_probe_measures_one_source_and_plays_the_rest_if_it_earns_more(
         tmp_path,
         (0.5,),
         utd=0,
-        total_frames=250,
-        init_random_frames=200,
-        source_frames=200,
-        source_probe_frames=50,
+        **PROBES_OF_50,
         random_probe=True,
     )
     Driver([make_updater([run], fast)], progress_bar=False).train()
