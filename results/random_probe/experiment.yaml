@@ -7,6 +7,7 @@ algorithms:
   apt:
     script: apt
     overrides:
+    - collector.source_probe_frames=null
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
@@ -96,6 +97,7 @@ algorithms:
     script: apt
     overrides:
     - source=checkpoints/halfcheetah_backward_source.pt
+    - collector.source_probe_frames=null
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
