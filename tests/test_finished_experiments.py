@@ -13,11 +13,11 @@ import yaml
 from omegaconf import OmegaConf
 
 from aptrl_torchrl.experiments import Experiment
+from aptrl_torchrl.run.saved_config import source_frames, with_options_before
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "trainers"))
 from script_support.sweep_commands import script_arguments  # noqa: E402
-from script_support.typed_settings import source_frames, with_options_before  # noqa: E402
 
 # keys that name a run rather than configure it, or that only reach its output
 NOT_CONFIG = {"task", "seed", "seeds", "resume", "progress_bar", "threads", "device", "hydra"}

@@ -240,7 +240,8 @@ def test_every_algorithm_of_a_large_report_gets_its_own_line():
 
 def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     """`describe_apt` reads one `apt` run's config: the scripts' null source frames are half
-    of the warm-up, and a target actor started from the source is named."""
+    of the warm-up, a target actor started from the source is named, and so are the probes
+    and the rate reference where the config sets them."""
     from aptrl_torchrl.analysis.report import describe_apt
 
     run = tmp_path / "halfcheetah" / "damping" / "T1" / "apt" / "seed0"
@@ -262,6 +263,20 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     assert "temperature" not in describe_apt(tmp_path)
     config.write_text(config.read_text().replace("return_guard: true", "source_alpha: own"))
     assert "critic `own`, the source's own temperature, 1000 source-acted" in describe_apt(tmp_path)
+    assert "probes" not in describe_apt(tmp_path) and "rate reference" not in describe_apt(tmp_path)
+    config.write_text(
+        config.read_text().replace("behaviour: worth", "behaviour: worth, source_probe_frames: 250")
+        + "rate_reference: sources\n"
+    )
+    text = describe_apt(tmp_path)
+    assert "1000 source-acted warm-up frames (250-frame probes per source, then the best)" in text
+    assert text.endswith("source floor (critic `trained`), rate reference `sources`")
+    config.write_text(
+        config.read_text().replace(
+            "source_probe_frames: 250", "source_probe_frames: 250, random_probe: true"
+        )
+    )
+    assert "probes per source and random actions, then" in describe_apt(tmp_path)
 
 
 def test_the_multi_source_section_compares_with_the_better_single_source(tmp_path):

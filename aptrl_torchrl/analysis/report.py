@@ -33,7 +33,7 @@ from aptrl_torchrl.analysis.statistics import (
     performance_profiles,
 )
 from aptrl_torchrl.checkpoint import read_checkpoint, resolve_source
-from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION
+from aptrl_torchrl.run.saved_config import source_frames, with_options_before
 
 MIN_SEEDS_FOR_CI = 5
 MAIN = ["sac", "apt", "apt_authors", "finetune", "zeroshot"]
@@ -211,33 +211,30 @@ def seeds_note(folder: Path) -> list[str]:
 
 
 def describe_apt(folder: Path) -> str:
-    """How the `apt` cells ran, from one run's `config.yaml`: the advantage form, who acted
-    and what was deployed, the source's temperature where it is its own, the source floor and
-    the critic it keeps (keys a run of an older default lacks are the paper's, and the floor's
-    first critic choice)."""
+    """How the `apt` cells ran, from one run's `config.yaml`: the advantage form, the warm-up
+    (source-acted frames, probes), who acted and what was deployed, the source's temperature
+    where it is its own, the source floor and the critic it keeps, and the rate reference (keys
+    a run of an older default lacks are read as it ran, `with_options_before`)."""
     configs = sorted(folder.glob("*/*/*/apt/seed*/config.yaml"))
     if not configs:
         return "none ran"
-    cfg = yaml.safe_load(configs[0].read_text())
-    loss, collector = cfg.get("loss", {}), cfg.get("collector", {})
-    guard = ", return guard" if loss.get("return_guard") else ""
-    temperature = ", the source's own temperature" if loss.get("source_alpha") == "own" else ""
-    frames = collector.get("source_frames", 0)
-    if frames is None:  # the scripts' null: half of the warm-up
-        frames = collector.get("init_random_frames", 0) // 2
-    init = cfg.get("init_target", "scratch")
+    cfg = with_options_before(yaml.safe_load(configs[0].read_text()))
+    loss, collector = cfg.loss, cfg.collector
+    guard = ", return guard" if loss.return_guard else ""
+    temperature = ", the source's own temperature" if loss.source_alpha == "own" else ""
+    probes = collector.source_probe_frames
+    probed = "source" + (" and random actions" if collector.random_probe else "")
+    warmup = f"{source_frames(collector)} source-acted warm-up frames" + (
+        f" ({probes}-frame probes per {probed}, then the best)" if probes is not None else ""
+    )
+    init = cfg.init_target
     return (
         f"advantage `{loss.get('advantage', 'soft')}`{guard}, source critic "
-        f"`{loss.get('source_critic', 'own')}`{temperature}, {frames} source-acted warm-up frames, "
-        f"behaviour `{collector.get('behaviour', 'target')}`, deployed "
-        f"`{cfg.get('deploy', 'target')}`"
+        f"`{loss.get('source_critic', 'own')}`{temperature}, {warmup}, "
+        f"behaviour `{collector.behaviour}`, deployed `{cfg.deploy}`"
         + ("" if init == "scratch" else f", target actor from the source (`{init}`)")
-        + (
-            f", source floor (critic "
-            f"`{cfg.get('source_floor_critic', FLOOR_CRITIC_BEFORE_OPTION)}`)"
-            if cfg.get("source_floor")
-            else ""
-        )
+        + (f", source floor (critic `{cfg.source_floor_critic}`)" if cfg.source_floor else "")
+        + ("" if cfg.rate_reference == "none" else f", rate reference `{cfg.rate_reference}`")
     )
 
 

@@ -22,7 +22,8 @@ from aptrl_torchrl.run import (
     SACSettings,
 )
 from aptrl_torchrl.run.loggers import BACKENDS
-from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION, RATE_REFERENCE_BEFORE_OPTION
+from aptrl_torchrl.run.saved_config import source_frames, with_options_before
+from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION
 from aptrl_torchrl.tasks import get_task, register_tasks
 
 # APTLoss options under `loss:` (trainers/config/apt.yaml)
@@ -40,34 +41,6 @@ APT_OPTIONS = (
     "update_order",
     "source_choice",
 )
-# what an APT-RL run whose saved config predates an option ran with (a resume reads its saved
-# config; the finished experiments' configs are checked against today's commands with it)
-OPTIONS_BEFORE = {
-    "loss.return_guard": False,
-    "loss.update_order": "parallel",
-    "loss.source_choice": "all",
-    "loss.source_alpha": "shared",
-    "collector.source_frames": 0,
-    "collector.source_probe_frames": None,
-    "collector.random_probe": False,
-    "collector.behaviour": "target",
-    "deploy": "target",
-    "init_target": "scratch",
-    "source_floor": False,
-    "source_floor_critic": FLOOR_CRITIC_BEFORE_OPTION,
-    "rate_reference": RATE_REFERENCE_BEFORE_OPTION,
-}
-_ABSENT = object()
-
-
-def with_options_before(cfg: DictConfig) -> DictConfig:
-    """A copy of an APT-RL config with every option it predates set to what its run ran with
-    (`OPTIONS_BEFORE`); a config that names them all comes back equal."""
-    filled = OmegaConf.create(OmegaConf.to_container(cfg))
-    for key, value in OPTIONS_BEFORE.items():
-        if OmegaConf.select(filled, key, default=_ABSENT) is _ABSENT:
-            OmegaConf.update(filled, key, value, force_add=True)
-    return filled
 
 
 class ConfigError(ValueError):
@@ -128,14 +101,6 @@ def sac_settings(cfg: DictConfig) -> SACSettings:
         alpha_init=loss.alpha_init,
         fixed_alpha=loss.fixed_alpha,
     )
-
-
-def source_frames(collector: DictConfig) -> int:
-    """APT-RL's warm-up frames that act with the source actor (the first ones):
-    `collector.source_frames`, null for half of `init_random_frames`; 0 where the script has
-    no such key (SAC, fine-tuning)."""
-    frames = collector.get("source_frames", 0)
-    return collector.init_random_frames // 2 if frames is None else int(frames)
 
 
 def run_settings(
