@@ -546,6 +546,18 @@ def test_probes_must_fit_the_batches():
         CollectSettings(1000, 50, init_random_frames=200, source_probe_frames=0)
 
 
+def test_a_random_probe_that_does_not_fit_is_refused(tmp_path):
+    """Two probes of 100 frames (the source's, random actions') fill `source_frames=200`:
+    refused with a message rather than run without the random probe; with no source-acted
+    frames (the warm-up all random already) the option has nothing to do and is accepted."""
+    too_long = PROBES_OF_50 | {"source_probe_frames": 100}
+    with pytest.raises(ValueError, match="do not fit"):
+        make_updater([probe_run(tmp_path, (0.5,), **too_long, random_probe=True)], False)
+    all_random = too_long | {"source_frames": 0}
+    updater = make_updater([probe_run(tmp_path, (0.5,), **all_random, random_probe=True)], False)
+    assert updater.source_probe is None
+
+
 @pytest.mark.parametrize("fast", [True, False])
 def test_a_random_probe_measures_one_source_and_plays_the_rest_if_it_earns_more(tmp_path, fast):
     """One source (constant action 0.5), `random_probe`: frames 0-49 are the source's, 50-99

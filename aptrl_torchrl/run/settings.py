@@ -101,7 +101,8 @@ class CollectSettings:
     that would fill the source frames give the equal blocks). `random_probe`: uniform random
     actions are one more candidate, probed after the sources (one source too), and play the
     rest if they earned more per step than every source; their frames then measure what a
-    source earns before the target actor acts (the return guard's reference).
+    source earns before the target actor acts (the return guard's reference). Probes that do
+    not fit in the source frames are refused with it (the updater knows the sources).
 
     `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
     paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the

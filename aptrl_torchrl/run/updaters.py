@@ -147,6 +147,12 @@ class _OffPolicy:
         candidates = self.warmup_sources + int(self.random_probe)
         probe = first.collect.source_probe_frames
         fits = probe is not None and candidates > 1 and candidates * probe < self.source_warmup
+        if self.random_probe and self.source_warmup and not fits:  # else random_probe is idle
+            raise ValueError(
+                f"random_probe: {candidates} probes of {probe} frames do not fit in the "
+                f"{self.source_warmup} source-acted warm-up frames (source_frames); shorten "
+                f"source_probe_frames or set random_probe=false."
+            )
         self.source_probe = probe if fits else None
         self.warmup_candidates = candidates if fits else self.warmup_sources
         self.spec = runs[0].env.action_spec
