@@ -240,8 +240,8 @@ def test_every_algorithm_of_a_large_report_gets_its_own_line():
 
 def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     """`describe_apt` reads one `apt` run's config: the scripts' null source frames are half
-    of the warm-up, a target actor started from the source is named, and so are the probes
-    and the rate reference where the config sets them."""
+    of the warm-up, a target actor started from the source is named, and so are the rate
+    reference where the config sets it and the probes where they run (several candidates)."""
     from aptrl_torchrl.analysis.report import describe_apt
 
     run = tmp_path / "halfcheetah" / "damping" / "T1" / "apt" / "seed0"
@@ -269,6 +269,10 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
         + "rate_reference: sources\n"
     )
     text = describe_apt(tmp_path)
+    assert "probes" not in text  # one source and no random probe: no probe runs
+    assert text.endswith("source floor (critic `trained`), rate reference `sources`")
+    config.write_text(config.read_text() + "source: [a.pt, b.pt]\n")
+    text = describe_apt(tmp_path)
     assert "1000 source-acted warm-up frames (250-frame probes per source, then the best)" in text
     assert text.endswith("source floor (critic `trained`), rate reference `sources`")
     config.write_text(
@@ -276,6 +280,8 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
             "source_probe_frames: 250", "source_probe_frames: 250, random_probe: true"
         )
     )
+    assert "probes per source and random actions, then" in describe_apt(tmp_path)
+    config.write_text(config.read_text().replace("source: [a.pt, b.pt]", "source: a.pt"))
     assert "probes per source and random actions, then" in describe_apt(tmp_path)
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
+from omegaconf import OmegaConf
 
 from aptrl_torchrl.analysis.authors_logs import authors_log_section
 from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
@@ -34,6 +35,7 @@ from aptrl_torchrl.analysis.statistics import (
 )
 from aptrl_torchrl.checkpoint import read_checkpoint, resolve_source
 from aptrl_torchrl.run.saved_config import source_frames, with_options_before
+from aptrl_torchrl.run.settings import probed_candidates
 
 MIN_SEEDS_FOR_CI = 5
 MAIN = ["sac", "apt", "apt_authors", "finetune", "zeroshot"]
@@ -222,10 +224,13 @@ def describe_apt(folder: Path) -> str:
     loss, collector = cfg.loss, cfg.collector
     guard = ", return guard" if loss.return_guard else ""
     temperature = ", the source's own temperature" if loss.source_alpha == "own" else ""
-    probes = collector.source_probe_frames
+    frames, probes = source_frames(collector), collector.source_probe_frames
+    sources = len(cfg.source) if OmegaConf.is_list(cfg.get("source")) else 1
     probed = "source" + (" and random actions" if collector.random_probe else "")
-    warmup = f"{source_frames(collector)} source-acted warm-up frames" + (
-        f" ({probes}-frame probes per {probed}, then the best)" if probes is not None else ""
+    warmup = f"{frames} source-acted warm-up frames" + (
+        f" ({probes}-frame probes per {probed}, then the best)"
+        if probed_candidates(sources, frames, probes, collector.random_probe)
+        else ""
     )
     init = cfg.init_target
     return (

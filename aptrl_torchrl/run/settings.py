@@ -38,6 +38,28 @@ def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:
         raise ValueError(f"{name} must be one of {choices}, got {value!r}.")
 
 
+def probed_candidates(
+    sources: int, source_frames: int, probe_frames: int | None, random_probe: bool
+) -> int:
+    """How many warm-up candidates play a probe (`CollectSettings.source_probe_frames`): the
+    `sources`, and random actions where `random_probe`; 0 where no probes run (no probe
+    length, one candidate, or probes that would fill the `source_frames`). A random probe
+    that does not fit in source-acted frames is refused (with none, the warm-up is all random
+    already and it has nothing to do)."""
+    candidates = sources + int(random_probe)
+    if probe_frames is None or candidates < 2:
+        return 0
+    if candidates * probe_frames < source_frames:
+        return candidates
+    if random_probe and source_frames:
+        raise ValueError(
+            f"random_probe: {candidates} probes of {probe_frames} frames do not fit in the "
+            f"{source_frames} source-acted warm-up frames (source_frames); shorten "
+            f"source_probe_frames or set random_probe=false."
+        )
+    return 0
+
+
 @dataclass(frozen=True)
 class SACSettings:
     """The SAC-family objective: networks, discount, critic loss and temperature."""

@@ -29,6 +29,7 @@ from .episodes import source_actor_name
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
 from .run import Run
+from .settings import probed_candidates
 from .streams import stream_seed
 
 BATCH_KEYS = (
@@ -144,17 +145,12 @@ class _OffPolicy:
         self.source_warmup = first.collect.source_frames if apt else 0  # others: all random
         self.warmup_sources = runs[0].loss.num_sources if apt else 0
         self.random_probe = apt and first.collect.random_probe  # random actions: candidate S
-        candidates = self.warmup_sources + int(self.random_probe)
         probe = first.collect.source_probe_frames
-        fits = probe is not None and candidates > 1 and candidates * probe < self.source_warmup
-        if self.random_probe and self.source_warmup and not fits:  # else random_probe is idle
-            raise ValueError(
-                f"random_probe: {candidates} probes of {probe} frames do not fit in the "
-                f"{self.source_warmup} source-acted warm-up frames (source_frames); shorten "
-                f"source_probe_frames or set random_probe=false."
-            )
-        self.source_probe = probe if fits else None
-        self.warmup_candidates = candidates if fits else self.warmup_sources
+        probed = probed_candidates(
+            self.warmup_sources, self.source_warmup, probe, self.random_probe
+        )
+        self.source_probe = probe if probed else None
+        self.warmup_candidates = probed or self.warmup_sources
         self.spec = runs[0].env.action_spec
         self._batch_frames = 0  # frames acted in the batch being collected
 
