@@ -30,9 +30,7 @@ _ABSENT = object()
 def with_options_before(cfg: DictConfig | dict) -> DictConfig:
     """A copy of an APT-RL config with every option it predates set to what its run ran with
     (`OPTIONS_BEFORE`); a config that names them all comes back equal."""
-    filled = OmegaConf.create(
-        OmegaConf.to_container(cfg) if isinstance(cfg, DictConfig) else dict(cfg)
-    )
+    filled = OmegaConf.create(OmegaConf.to_container(cfg) if isinstance(cfg, DictConfig) else cfg)
     for key, value in OPTIONS_BEFORE.items():
         if OmegaConf.select(filled, key, default=_ABSENT) is _ABSENT:
             OmegaConf.update(filled, key, value, force_add=True)
