@@ -51,8 +51,9 @@ collector:
   source_probe_frames: 250 # several sources: a probe of this many frames each, then the
                           # source of the largest probe reward per step for the rest
                           # (docs/design.md section 21) | null: one equal block each
-  random_probe: false     # true: random actions probed too (one source as well), playing the
+  random_probe: true      # random actions probed too (one source as well), playing the
                           # rest if they earn more per step than every source (design 21)
+                          # | false: the sources' probes only
   behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the
                           # source if A_S - A_T > 0) | guarded (worth, and the source
                           # earned at least the target actor's reward per step) | target

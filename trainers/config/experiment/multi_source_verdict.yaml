@@ -18,9 +18,9 @@ seeds: [600, 601, 602, 603, 604]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 # Made before design 21's default (several sources: a probe each, then the best): the
-# equal blocks pinned, a cell's own value replacing it.
+# equal blocks pinned, and no random-action probe; a cell's own value replacing them.
 script_overrides:
-  apt: [collector.source_probe_frames=null]
+  apt: [collector.source_probe_frames=null, collector.random_probe=false]
 algorithms:
   apt_multi:                # the default at the verdict (design 21): both sources, a probe each
     script: apt

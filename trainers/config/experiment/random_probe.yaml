@@ -15,6 +15,9 @@ frames: 15000
 seeds: [600, 601, 602, 603, 604]
 seeds_role: selection      # they found the defect: they choose
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+# Made before random_probe became the default: pinned off, a cell's own value replacing it.
+script_overrides:
+  apt: [collector.random_probe=false]
 algorithms:
   apt:                      # reduced_scale's, run before design 21's default: the equal blocks
     script: apt             # (one source: no effect) pinned

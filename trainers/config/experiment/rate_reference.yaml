@@ -19,9 +19,9 @@ seeds: [500, 501, 502, 503, 504]
 seeds_role: selection      # they found the defect: the fix's effect, no verdict
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 # Made before design 21's default (several sources: a probe each, then the best): the
-# equal blocks pinned, a cell's own value replacing it.
+# equal blocks pinned, and no random-action probe; a cell's own value replacing them.
 script_overrides:
-  apt: [collector.source_probe_frames=null]
+  apt: [collector.source_probe_frames=null, collector.random_probe=false]
 grid:                       # launch order: reward T1 (where the defect showed), then damping T4
   - tasks: [halfcheetah/reward/T1]
     algorithms: [apt_multi, apt_backward, finetune_backward, sac, zeroshot_backward]

@@ -16,9 +16,9 @@ seeds: [500, 501, 502, 503, 504]
 seeds_role: selection      # they found the gap: they choose
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 # Made before design 21's default (several sources: a probe each, then the best): the
-# equal blocks pinned, a cell's own value replacing it.
+# equal blocks pinned, and no random-action probe; a cell's own value replacing them.
 script_overrides:
-  apt: [collector.source_probe_frames=null]
+  apt: [collector.source_probe_frames=null, collector.random_probe=false]
 algorithms:
   apt_multi_probe:
     script: apt

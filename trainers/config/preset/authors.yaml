@@ -19,6 +19,7 @@ collector:
   init_random_frames: 10000
   source_frames: 0        # their warm-up acts at random throughout
   source_probe_frames: null # several sources: one equal block each
+  random_probe: false     # no random-action probe
   behaviour: target       # their target actor acts ...
 deploy: target            # ... and is the policy they report
 init_target: scratch      # their target actor starts from scratch

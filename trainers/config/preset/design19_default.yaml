@@ -8,3 +8,4 @@ loss:
 collector:
   source_frames: null     # half of the warm-up
   source_probe_frames: null # several sources: one equal block each
+  random_probe: false     # no random-action probe

@@ -17,6 +17,7 @@ loss:
 collector:
   source_frames: 0
   source_probe_frames: null # several sources: one equal block each
+  random_probe: false     # no random-action probe
   behaviour: target
 deploy: target
 init_target: scratch
