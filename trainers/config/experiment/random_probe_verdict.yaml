@@ -1,0 +1,37 @@
+# The fresh-seed verdict of the default with the random-action probe (`collector.random_probe`,
+# docs/design.md section 21) on seeds 700-704, which chose nothing: one adversarial source
+# (the defect the probe addresses), each helpful single source against fine-tuning it and
+# leaving it unchanged, both sources, and scratch SAC. The rules are in design section 21,
+# written before these cells ran. The unchanged sources' cells are deterministic and the same
+# on every seed: copied from multi_source_verdict. multi_source's settings: 15k frames, 2k
+# warm-up, 5 eval episodes every 1500 frames.
+defaults:
+  - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
+  - _self_
+
+name: random_probe_verdict
+description: The default with the random-action probe against scratch SAC, fine-tuning and the unchanged sources, one adversarial, one helpful or both sources, reward T1 and damping T4, fresh seeds 700-704, 15k frames
+frames: 15000
+seeds: [700, 701, 702, 703, 704]
+seeds_role: held-out       # they chose nothing: the verdicts
+overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+grid:                       # launch order: the adversarial source (the defect), SAC, the
+                            # helpful single sources, both sources, fine-tuning
+  - tasks: [halfcheetah/reward/T1]
+    algorithms: [apt]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
+    algorithms: [sac]
+  - tasks: [halfcheetah/reward/T1]
+    algorithms: [apt_backward]
+  - tasks: [halfcheetah/damping/T4]
+    algorithms: [apt]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
+    algorithms: [apt_multi]
+  - tasks: [halfcheetah/reward/T1]
+    algorithms: [finetune_backward]
+  - tasks: [halfcheetah/damping/T4]
+    algorithms: [finetune]
+  - tasks: [halfcheetah/reward/T1]  # copied from multi_source_verdict
+    algorithms: [zeroshot, zeroshot_backward]
+  - tasks: [halfcheetah/damping/T4]  # copied from multi_source_verdict
+    algorithms: [zeroshot]
