@@ -1,5 +1,5 @@
 # The fresh-seed verdict of the default with the random-action probe (`collector.random_probe`,
-# docs/design.md section 21) on seeds 700-704, which chose nothing: one adversarial source
+# docs/design.md section 21) on seeds 800-804, which chose nothing: one adversarial source
 # (the defect the probe addresses), each helpful single source against fine-tuning it and
 # leaving it unchanged, both sources, and scratch SAC. The rules are in design section 21,
 # written before these cells ran. The unchanged sources' cells are deterministic and the same
@@ -10,9 +10,9 @@ defaults:
   - _self_
 
 name: random_probe_verdict
-description: The default with the random-action probe against scratch SAC, fine-tuning and the unchanged sources, one adversarial, one helpful or both sources, reward T1 and damping T4, fresh seeds 700-704, 15k frames
+description: The default with the random-action probe against scratch SAC, fine-tuning and the unchanged sources, one adversarial, one helpful or both sources, reward T1 and damping T4, fresh seeds 800-804, 15k frames
 frames: 15000
-seeds: [700, 701, 702, 703, 704]
+seeds: [800, 801, 802, 803, 804]
 seeds_role: held-out       # they chose nothing: the verdicts
 overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
 grid:                       # launch order: the adversarial source (the defect), SAC, the
