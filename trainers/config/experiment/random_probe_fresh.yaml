@@ -4,8 +4,8 @@
 # sporadic evaluation dips of the deployed source whose count there (1 in 5 seeds) was the
 # lowest of every cell of that source. The same rules 1-3 on seeds that have not been looked
 # at; they choose (rule 4, both sources, stays the first round's). Rules in design section 21,
-# written before these cells ran. The unchanged sources' cells are deterministic: copied from
-# multi_source_verdict. multi_source's settings: 15k frames, 2k warm-up, 5 eval episodes every
+# written before these cells ran. The unchanged sources' cells are deterministic: one seed,
+# run again. multi_source's settings: 15k frames, 2k warm-up, 5 eval episodes every
 # 1500 frames.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
@@ -41,7 +41,7 @@ grid:                       # launch order: rule 2 (the failed one), rule 1, rul
     algorithms: [finetune_backward, apt]
   - tasks: [halfcheetah/damping/T4]
     algorithms: [finetune]
-  - tasks: [halfcheetah/reward/T1]  # copied from multi_source_verdict
+  - tasks: [halfcheetah/reward/T1]  # deterministic: one seed
     algorithms: [zeroshot, zeroshot_backward]
-  - tasks: [halfcheetah/damping/T4]  # copied from multi_source_verdict
+  - tasks: [halfcheetah/damping/T4]  # deterministic: one seed
     algorithms: [zeroshot]

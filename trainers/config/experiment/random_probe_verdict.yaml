@@ -3,7 +3,7 @@
 # (the defect the probe addresses), each helpful single source against fine-tuning it and
 # leaving it unchanged, both sources, and scratch SAC. The rules are in design section 21,
 # written before these cells ran. The unchanged sources' cells are deterministic and the same
-# on every seed: copied from multi_source_verdict. multi_source's settings: 15k frames, 2k
+# on every seed: one seed each. multi_source's settings: 15k frames, 2k
 # warm-up, 5 eval episodes every 1500 frames.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
@@ -31,7 +31,7 @@ grid:                       # launch order: the adversarial source (the defect),
     algorithms: [finetune_backward]
   - tasks: [halfcheetah/damping/T4]
     algorithms: [finetune]
-  - tasks: [halfcheetah/reward/T1]  # copied from multi_source_verdict
+  - tasks: [halfcheetah/reward/T1]  # deterministic: one seed
     algorithms: [zeroshot, zeroshot_backward]
-  - tasks: [halfcheetah/damping/T4]  # copied from multi_source_verdict
+  - tasks: [halfcheetah/damping/T4]  # deterministic: one seed
     algorithms: [zeroshot]
