@@ -1,6 +1,7 @@
 # Ant legs T1 and T3 (T2 and T4 if the cores allow) at 50k frames from the shipped Ant source,
-# seeds 200-204 (they choose nothing); the slice's warm-up (2k frames; APT-RL's, with apt.py's
-# default when its cells run, all acted by the source), 50 updates per 50 frames, 5
+# seeds 200-204 (they choose nothing); the slice's warm-up (2k frames; APT-RL's as apt.py's
+# default has it when its cells run: since design section 21, a 250-frame probe of the source
+# and one of random actions, the better per step for the rest), 50 updates per 50 frames, 5
 # deterministic eval episodes every 5k frames.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
