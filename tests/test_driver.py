@@ -6,6 +6,7 @@ import json
 import math
 import os
 import signal
+import warnings
 from dataclasses import replace
 from importlib import metadata
 from pathlib import Path
@@ -546,15 +547,22 @@ def test_probes_must_fit_the_batches():
         CollectSettings(1000, 50, init_random_frames=200, source_probe_frames=0)
 
 
-def test_a_random_probe_that_does_not_fit_is_refused(tmp_path):
-    """Two probes of 100 frames (the source's, random actions') fill `source_frames=200`:
-    refused with a message rather than run without the random probe; with no source-acted
-    frames (the warm-up all random already) the option has nothing to do and is accepted."""
+def test_probes_that_do_not_fit_do_not_run_and_say_so(tmp_path):
+    """Two probes of 100 frames (the source's, random actions') fill `source_frames=200`: no
+    probe runs, the source acts in all of them, and a warning says why (a short warm-up under
+    `apt.py`'s default is a budget, not an error); with no source-acted frames (the warm-up all
+    random already) the option has nothing to do, and nothing is said."""
     too_long = PROBES_OF_50 | {"source_probe_frames": 100}
-    with pytest.raises(ValueError, match="do not fit"):
-        make_updater([probe_run(tmp_path, (0.5,), **too_long, random_probe=True)], False)
+    with pytest.warns(UserWarning, match="2 warm-up probes of 100 frames do not fit"):
+        updater = make_updater([probe_run(tmp_path, (0.5,), **too_long, random_probe=True)], False)
+    assert updater.source_probe is None
+    assert [updater._warmup_block(frame) for frame in (0, 199)] == [0, 0]  # the source's
     all_random = too_long | {"source_frames": 0}
-    updater = make_updater([probe_run(tmp_path, (0.5,), **all_random, random_probe=True)], False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        updater = make_updater(
+            [probe_run(tmp_path, (0.5,), **all_random, random_probe=True)], False
+        )
     assert updater.source_probe is None
 
 

@@ -43,21 +43,31 @@ def probed_candidates(
 ) -> int:
     """How many warm-up candidates play a probe (`CollectSettings.source_probe_frames`): the
     `sources`, and random actions where `random_probe`; 0 where no probes run (no probe
-    length, one candidate, or probes that would fill the `source_frames`). A random probe
-    that does not fit in source-acted frames is refused (with none, the warm-up is all random
-    already and it has nothing to do)."""
+    length, one candidate, or probes that would fill the `source_frames`: then the sources
+    share them in equal blocks, `probes_do_not_fit` says so)."""
     candidates = sources + int(random_probe)
     if probe_frames is None or candidates < 2:
         return 0
-    if candidates * probe_frames < source_frames:
-        return candidates
-    if random_probe and source_frames:
-        raise ValueError(
-            f"random_probe: {candidates} probes of {probe_frames} frames do not fit in the "
-            f"{source_frames} source-acted warm-up frames (source_frames); shorten "
-            f"source_probe_frames or set random_probe=false."
-        )
-    return 0
+    return candidates if candidates * probe_frames < source_frames else 0
+
+
+def probes_do_not_fit(
+    sources: int, source_frames: int, probe_frames: int | None, random_probe: bool
+) -> str | None:
+    """Why the probes asked for do not run (a warning for the run's log), or None: they run,
+    or none were asked for (no probe length, one source without `random_probe`, or no
+    source-acted frames: the warm-up is all random already)."""
+    candidates = sources + int(random_probe)
+    if probe_frames is None or candidates < 2 or not source_frames:
+        return None
+    if probed_candidates(sources, source_frames, probe_frames, random_probe):
+        return None
+    return (
+        f"{candidates} warm-up probes of {probe_frames} frames do not fit in the "
+        f"{source_frames} source-acted warm-up frames: no probe runs, and "
+        + ("the sources share them in equal blocks" if sources > 1 else "the source acts in all")
+        + " (lengthen the warm-up or shorten collector.source_probe_frames)."
+    )
 
 
 @dataclass(frozen=True)
@@ -124,7 +134,8 @@ class CollectSettings:
     actions are one more candidate, probed after the sources (one source too), and play the
     rest if they earned more per step than every source; their frames then measure what a
     source earns before the target actor acts (the return guard's reference). Probes that do
-    not fit in the source frames are refused with it (the updater knows the sources).
+    not fit in the source frames do not run, with a warning (`probes_do_not_fit`; the updater
+    knows the sources).
 
     `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
     paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the
@@ -156,7 +167,10 @@ class CollectSettings:
             )
         probe = self.source_probe_frames
         if self.random_probe and probe is None:
-            raise ValueError("random_probe needs source_probe_frames, the probes' length.")
+            raise ValueError(
+                "random_probe needs source_probe_frames, the probes' length (for the equal "
+                "blocks of before, set random_probe=false too)."
+            )
         if probe is not None:
             _positive("source_probe_frames", probe)
             if probe % self.frames_per_batch:  # the probes' rewards are in when the best is chosen

@@ -13,6 +13,7 @@ run trained next to others is the run trained alone.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Protocol
 
@@ -29,7 +30,7 @@ from .episodes import source_actor_name
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
 from .run import Run
-from .settings import probed_candidates
+from .settings import probed_candidates, probes_do_not_fit
 from .streams import stream_seed
 
 BATCH_KEYS = (
@@ -146,9 +147,10 @@ class _OffPolicy:
         self.warmup_sources = runs[0].loss.num_sources if apt else 0
         self.random_probe = apt and first.collect.random_probe  # random actions: candidate S
         probe = first.collect.source_probe_frames
-        probed = probed_candidates(
-            self.warmup_sources, self.source_warmup, probe, self.random_probe
-        )
+        probing = (self.warmup_sources, self.source_warmup, probe, self.random_probe)
+        probed = probed_candidates(*probing)
+        if why := probes_do_not_fit(*probing):
+            warnings.warn(why, stacklevel=2)
         self.source_probe = probe if probed else None
         self.warmup_candidates = probed or self.warmup_sources
         self.spec = runs[0].env.action_spec
