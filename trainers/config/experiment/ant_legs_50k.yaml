@@ -2,7 +2,7 @@
 # seeds 200-204 (they choose nothing); the slice's warm-up (2k frames; APT-RL's as apt.py's
 # default has it when its cells run: since design section 21, a 250-frame probe of the source
 # and one of random actions, the better per step for the rest), 50 updates per 50 frames, 5
-# deterministic eval episodes every 5k frames.
+# deterministic eval episodes every 5k frames; the unchanged source (`zeroshot`) beside them.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
   - _self_
@@ -24,6 +24,10 @@ algorithms:                # reduced_scale.yaml's commands with evaluations ever
   finetune:
     script: finetune
     overrides: [collector.init_random_frames=0, collector.learning_starts=2000]
+  zeroshot:                # the Ant source unchanged: deterministic, one seed evaluates for all
+    script: zeroshot
+    seeds: [0]
+    overrides: [eval.interval=5000]
   apt_authors:
     script: apt
     overrides: [preset=authors, tau.mode=off, collector.init_random_frames=2000,
@@ -31,7 +35,9 @@ algorithms:                # reduced_scale.yaml's commands with evaluations ever
 grid:
   - tasks: [ant/legs/T1, ant/legs/T3]
     algorithms: [sac, finetune, apt]
+  - tasks: [ant/legs/T1, ant/legs/T3]
+    algorithms: [zeroshot]
   - tasks: [ant/legs/T2, ant/legs/T4]
-    algorithms: [sac, finetune, apt]
+    algorithms: [sac, finetune, apt, zeroshot]
   - tasks: [ant/legs/T1, ant/legs/T3]
     algorithms: [apt_authors]
