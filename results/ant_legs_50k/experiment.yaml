@@ -41,7 +41,7 @@ algorithms:
     seeds:
     - 0
     overrides:
-    - eval.interval=1500
+    - eval.interval=5000
   finetune_backward:
     script: finetune
     overrides:
@@ -144,12 +144,18 @@ grid:
   - finetune
   - apt
 - tasks:
+  - ant/legs/T1
+  - ant/legs/T3
+  algorithms:
+  - zeroshot
+- tasks:
   - ant/legs/T2
   - ant/legs/T4
   algorithms:
   - sac
   - finetune
   - apt
+  - zeroshot
 - tasks:
   - ant/legs/T1
   - ant/legs/T3
