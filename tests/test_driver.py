@@ -323,6 +323,41 @@ def test_a_guarded_source_acts_only_while_it_earns_at_least_the_target_actor(tmp
 
 
 @pytest.mark.parametrize("fast", [True, False])
+def test_a_stale_deployed_source_plays_one_episode_with_a_fresh_window(tmp_path, fast):
+    """`deploy_refresh_frames`: the critics would have the target actor act, but the deployed
+    source (by its old reward window) has not acted for that many frames: it plays the
+    episode, its old window is dropped, and the episode's choice holds to its end. A source
+    that is not deployed, or acted lately, is left alone."""
+    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
+    run.settings = replace(run.settings, deploy="returns", deploy_refresh_frames=100)
+    updater = make_updater([run], fast)
+    run.frames = 1000  # after the warm-up
+    state = run.env.reset().unsqueeze(0)
+    run.source_worths = [-1.0]  # the critics rate the target actor higher
+
+    def acts_as_source(is_init: bool) -> bool:
+        state["is_init"] = torch.full_like(state["done"], is_init)
+        action = updater.act(state.clone())["action"]
+        return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
+
+    ledger = run.ledger
+    ledger.rewards["source"].extend([2.0] * 10)  # the deployed source's old window
+    ledger.rewards["target"].extend([1.0] * 10)
+    ledger.frames, ledger.last_frame = 150, {"source": 60, "target": 150}
+    assert not acts_as_source(True)  # 90 frames since the source acted: not yet stale
+    ledger.frames = 160
+    assert acts_as_source(True) and run.refreshes == 1
+    assert len(ledger.rewards["source"]) == 0  # its rate will be of the current weights
+    assert acts_as_source(False)  # the refresh episode goes on with the source
+    ledger.rewards["source"].extend([0.5] * 10)  # it earned less than the target: not deployed
+    ledger.frames = 400
+    assert not acts_as_source(True) and run.refreshes == 1
+    assert run.evaluate(torch.tensor([1.0]), torch.tensor([2.0]))["source_refreshes"] == 1
+    with pytest.raises(ValueError, match="deploy_refresh_frames"):
+        replace(run.settings, deploy="worth")
+
+
+@pytest.mark.parametrize("fast", [True, False])
 def test_each_sources_warm_up_block_starts_from_a_reset(tmp_path, fast):
     """Two sources (constant actions 0.5, -0.5), `source_frames=100`: frames 0-49 are source
     0's, 50-99 source 1's, and the episode is truncated (not terminated) after frame 49, so

@@ -40,6 +40,8 @@ class EpisodeLedger:
         self.episodes: dict[str, int] = {}
         self.episode_rates: dict[str, float] = {}
         self._steps = 0  # frames of the running episode
+        self.frames = 0  # frames observed
+        self.last_frame: dict[str, int] = {}  # each actor's last observed frame (1-based)
         self.window = window
         self.rewards: dict[str, deque] = {a: deque(maxlen=window) for a in self.actors}
 
@@ -63,6 +65,8 @@ class EpisodeLedger:
         rewards = batch["next", "reward"].reshape(-1).tolist()
         frames = zip(self._pending, starts, dones, totals, rewards, strict=True)
         for actor, start, done, total, reward in frames:
+            self.frames += 1
+            self.last_frame[actor] = self.frames
             self.rewards[actor].append(reward)
             if start:
                 self._episode, self._steps = actor, 0
@@ -76,6 +80,16 @@ class EpisodeLedger:
                     self.episode_rates[self._episode] = total / self._steps
                 self._episode = None
         self._pending.clear()
+
+    def frames_since(self, actor: str) -> float:
+        """Frames observed since `actor` last acted (inf if it never did)."""
+        last = self.last_frame.get(actor)
+        return math.inf if last is None else self.frames - last
+
+    def forget_rate(self, actor: str) -> None:
+        """Drop `actor`'s reward window, so that its `reward_rate` measures only what it earns
+        from now on (its weights changed since those frames)."""
+        self.rewards[actor].clear()
 
     def last_return(self, actor: str) -> float:
         """The return of `actor`'s last whole training episode (NaN before one)."""
@@ -133,6 +147,8 @@ class EpisodeLedger:
             "episodes": dict(self.episodes),
             "episode_rates": dict(self.episode_rates),
             "steps": self._steps,
+            "frames": self.frames,
+            "last_frame": dict(self.last_frame),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -140,6 +156,8 @@ class EpisodeLedger:
         self.episodes = dict(state.get("episodes", {}))  # resume files from before they were
         self.episode_rates = dict(state.get("episode_rates", {}))  # kept hold none
         self._steps = state.get("steps", 0)
+        self.frames = state.get("frames", 0)  # resume files from before: every actor "now"
+        self.last_frame = dict(state.get("last_frame", {a: 0 for a, r in state.get("rewards", {}).items() if r}))
         for actor, rewards in state.get("rewards", {}).items():
             self.rewards[actor] = deque(rewards, maxlen=self.window)
         self._pending.clear()

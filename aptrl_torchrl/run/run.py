@@ -163,6 +163,7 @@ class Run:
         self.acting_index = 0
         self.warmup_actor = 0  # with probes: the candidate that plays the rest of the warm-up
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
+        self.refreshes = 0  # training episodes a stale deployed source played
         # who acted in the training episodes, and their returns
         self.ledger = EpisodeLedger(
             sources=getattr(loss, "num_sources", 1),
@@ -296,7 +297,8 @@ class Run:
         """At an episode's start (`collector.behaviour` "worth" or "guarded"): the candidate
         source (`_acting_candidate`) acts if it is worth more than the target actor, by the
         last update round's A_S - A_T, and ("guarded") earned at least the target actor's
-        reward per step."""
+        reward per step. Any behaviour: a stale deployed source plays the episode
+        (`RunSettings.deploy_refresh_frames`)."""
         behaviour = self.settings.collect.behaviour
         if behaviour in ("worth", "guarded"):
             self.acting_index = self._acting_candidate()
@@ -305,6 +307,20 @@ class Run:
             if behaviour == "guarded":
                 acts = acts and self.ledger.source_earns_more(self.acting_index)
             self.acting_source = acts
+        self._refresh_deployed_source()
+
+    def _refresh_deployed_source(self) -> None:
+        """`deploy_refresh_frames`: the deployed source plays this episode if it has not acted
+        for that many frames; its old reward window, of older weights, is dropped."""
+        refresh = self.settings.deploy_refresh_frames
+        if refresh is None or self.acting_source or not self.deploys_source:
+            return
+        i = self.deployed_source_index
+        name = source_actor_name(i)
+        if self.ledger.frames_since(name) >= refresh:
+            self.acting_source, self.acting_index = True, i
+            self.ledger.forget_rate(name)
+            self.refreshes += 1
 
     def count_acting(self) -> None:
         """One frame after the warm-up, by the source or the target actor."""
@@ -328,6 +344,8 @@ class Run:
                 extra[f"train_return_{actor}"] = self.ledger.last_return(actor)
             if self.source_floor is not None:  # how often a source's kept weights came back
                 extra["source_restores"] = self.source_floor.restores
+            if self.settings.deploy_refresh_frames is not None:
+                extra["source_refreshes"] = self.refreshes
         row = self.evaluator.evaluate(
             self.frames,
             self.updates,
@@ -451,6 +469,7 @@ class Run:
                 "acting_index": self.acting_index,
                 "warmup_actor": self.warmup_actor,
                 "acted": dict(self.acted),
+                "refreshes": self.refreshes,
                 "ledger": self.ledger.state_dict(),
                 "target_from_source": self.target_from_source,
                 "source_floor": self.source_floor and self.source_floor.state_dict(),
@@ -489,6 +508,7 @@ class Run:
             self.warmup_actor = choice.get("warmup_actor", 0)
             self.source_betas = choice.get("source_betas")
             self.acted = dict(choice["acted"])
+            self.refreshes = choice.get("refreshes", 0)
             self.ledger.load_state_dict(choice["ledger"])
             self.target_from_source = choice.get("target_from_source")
             if self.source_floor is not None and choice.get("source_floor"):

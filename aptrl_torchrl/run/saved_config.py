@@ -19,6 +19,7 @@ OPTIONS_BEFORE = {
     "collector.random_probe": False,
     "collector.behaviour": "target",
     "deploy": "target",
+    "deploy_refresh_frames": None,
     "init_target": "scratch",
     "source_floor": False,
     "source_floor_critic": FLOOR_CRITIC_BEFORE_OPTION,

@@ -228,6 +228,11 @@ class RunSettings:
     target actor acted: of the random warm-up's; before any frame: the source;
     `EpisodeLedger.source_earns_more`); ``"worth"``: the source while the last update
     round's A_S - A_T is > 0 (and before any update), by the critics.
+    `deploy_refresh_frames` (``deploy="returns"``; None: off): when the deployed source has not
+    acted for this many frames, it plays the next training episode, its reward window emptied
+    first, so that the comparison and the source floor see the source's current weights; the
+    source update J1(psi) goes on changing them while the target actor acts (docs/design.md
+    section 22).
 
     `init_target` (APT-RL only): what the target actor pi_phi is at the first update.
     ``"scratch"``: fresh weights (the paper). ``"source"``: a copy of the source actor mu_psi,
@@ -264,6 +269,7 @@ class RunSettings:
     log: LogSettings = field(default_factory=LogSettings)
     tracked: tuple[str, ...] = ()
     deploy: str = "target"
+    deploy_refresh_frames: int | None = None
     init_target: str = "scratch"
     source_floor: bool = False
     source_floor_critic: str = "trained"
@@ -271,6 +277,13 @@ class RunSettings:
 
     def __post_init__(self) -> None:
         _choice("deploy", self.deploy, DEPLOYS)
+        if self.deploy_refresh_frames is not None:
+            _positive("deploy_refresh_frames", self.deploy_refresh_frames)
+            if self.deploy != "returns":
+                raise ValueError(
+                    f"deploy_refresh_frames refreshes the evidence of deploy='returns'; got "
+                    f"deploy={self.deploy!r} (set deploy_refresh_frames=null)."
+                )
         _choice("rate_reference", self.rate_reference, RATE_REFERENCES)
         _choice("init_target", self.init_target, INIT_TARGETS)
         _choice("source_floor_critic", self.source_floor_critic, FLOOR_CRITICS)

@@ -62,6 +62,9 @@ deploy: returns           # the policy handed to the user (eval_return, checkpoi
                           # (the source while its recent training frames earned at least the
                           # target actor's reward per step) | target (the paper) | worth (the
                           # source while A_S - A_T > 0); both actors are logged
+deploy_refresh_frames: null # deploy=returns: a deployed source that has not acted for this
+                          # many frames plays the next training episode, so its evidence is of
+                          # its current weights (design section 22) | null: off
 init_target: scratch      # the target actor at the first update: scratch (the paper) | source
                           # (a copy of the source actor, and of its own critic) | guarded (the
                           # source if its warm-up frames earned at least the random ones' reward

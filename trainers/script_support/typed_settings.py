@@ -147,6 +147,7 @@ def run_settings(
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
         tracked=tuple(tracked),
         deploy=apt.deploy if apt else "target",
+        deploy_refresh_frames=apt.deploy_refresh_frames if apt else None,
         init_target=apt.init_target if apt else "scratch",
         source_floor=bool(apt.source_floor) if apt else False,
         source_floor_critic=apt.source_floor_critic if apt else FLOOR_CRITIC_BEFORE_OPTION,
