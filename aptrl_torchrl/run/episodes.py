@@ -156,8 +156,10 @@ class EpisodeLedger:
         self.episodes = dict(state.get("episodes", {}))  # resume files from before they were
         self.episode_rates = dict(state.get("episode_rates", {}))  # kept hold none
         self._steps = state.get("steps", 0)
-        self.frames = state.get("frames", 0)  # resume files from before: every actor "now"
-        self.last_frame = dict(state.get("last_frame", {a: 0 for a, r in state.get("rewards", {}).items() if r}))
+        # resume files from before the ledger counted frames: an actor with frames acted "now"
+        acted_now = {a: 0 for a, rewards in state.get("rewards", {}).items() if rewards}
+        self.frames = state.get("frames", 0)
+        self.last_frame = dict(state.get("last_frame", acted_now))
         for actor, rewards in state.get("rewards", {}).items():
             self.rewards[actor] = deque(rewards, maxlen=self.window)
         self._pending.clear()
