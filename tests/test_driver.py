@@ -358,6 +358,39 @@ def test_a_stale_deployed_source_plays_one_episode_with_a_fresh_window(tmp_path,
 
 
 @pytest.mark.parametrize("fast", [True, False])
+def test_by_returns_the_actor_of_the_larger_last_return_acts_and_a_stale_one_refreshes(
+    tmp_path, fast
+):
+    """`collector.behaviour="returns"`: the critics play no part; the source acts while its
+    last whole training episode returned at least the target actor's (or one has none), and
+    the actor that has not acted for `refresh_frames` frames plays the episode instead."""
+    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
+    collect = replace(run.settings.collect, behaviour="returns", refresh_frames=100)
+    run.settings = replace(run.settings, collect=collect, deploy="returns")
+    updater = make_updater([run], fast)
+    run.frames = 1000  # after the warm-up
+    state = run.env.reset().unsqueeze(0)
+    state["is_init"] = torch.ones_like(state["done"])
+    run.source_worths = [5.0]  # the critics would have the source act throughout
+
+    def acts_as_source(source: float, target: float, since: dict[str, int]) -> bool:
+        ledger = run.ledger
+        ledger.returns = {"source": source, "target": target}
+        ledger.frames, ledger.last_frame = 1000, {a: 1000 - n for a, n in since.items()}
+        action = updater.act(state.clone())["action"]
+        return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
+
+    assert acts_as_source(900.0, 300.0, {"source": 0, "target": 50})
+    assert not acts_as_source(200.0, 300.0, {"source": 50, "target": 0})
+    assert run.refreshes == 0
+    assert not acts_as_source(900.0, 300.0, {"source": 0, "target": 100})  # a stale target
+    assert acts_as_source(200.0, 300.0, {"source": 150, "target": 0})  # a stale source
+    assert run.refreshes == 2 and len(run.ledger.rewards["source"]) == 0
+    assert acts_as_source(math.nan, 300.0, {"source": 0, "target": 0})  # no return yet
+    assert run.evaluate(torch.tensor([1.0]), torch.tensor([2.0]))["refreshes"] == 2
+
+
+@pytest.mark.parametrize("fast", [True, False])
 def test_each_sources_warm_up_block_starts_from_a_reset(tmp_path, fast):
     """Two sources (constant actions 0.5, -0.5), `source_frames=100`: frames 0-49 are source
     0's, 50-99 source 1's, and the episode is truncated (not terminated) after frame 49, so

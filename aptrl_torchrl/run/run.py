@@ -163,7 +163,7 @@ class Run:
         self.acting_index = 0
         self.warmup_actor = 0  # with probes: the candidate that plays the rest of the warm-up
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
-        self.refreshes = 0  # training episodes a stale deployed source played
+        self.refreshes = 0  # training episodes a refresh played (a stale actor's)
         # who acted in the training episodes, and their returns
         self.ledger = EpisodeLedger(
             sources=getattr(loss, "num_sources", 1),
@@ -294,13 +294,16 @@ class Run:
         return max(range(len(betas)), key=betas.__getitem__)
 
     def choose_behaviour(self) -> None:
-        """At an episode's start (`collector.behaviour` "worth" or "guarded"): the candidate
+        """At an episode's start (`collector.behaviour` "worth", "guarded" or "returns",
+        `_choose_by_returns`): the candidate
         source (`_acting_candidate`) acts if it is worth more than the target actor, by the
         last update round's A_S - A_T, and ("guarded") earned at least the target actor's
         reward per step. Any behaviour: a stale deployed source plays the episode
         (`RunSettings.deploy_refresh_frames`)."""
         behaviour = self.settings.collect.behaviour
-        if behaviour in ("worth", "guarded"):
+        if behaviour == "returns":
+            self._choose_by_returns()
+        elif behaviour in ("worth", "guarded"):
             self.acting_index = self._acting_candidate()
             worths = self.source_worths
             acts = worths is not None and worths[self.acting_index] > 0
@@ -308,6 +311,20 @@ class Run:
                 acts = acts and self.ledger.source_earns_more(self.acting_index)
             self.acting_source = acts
         self._refresh_deployed_source()
+
+    def _choose_by_returns(self) -> None:
+        """`collector.behaviour="returns"`: the actor of the larger last whole-episode return
+        acts; the other plays the episode if it has not acted for `refresh_frames` frames."""
+        i = self._acting_candidate()
+        name = source_actor_name(i)
+        source, target = self.ledger.last_return(name), self.ledger.last_return("target")
+        acts = math.isnan(source) or math.isnan(target) or source >= target
+        idle = "target" if acts else name
+        if self.ledger.frames_since(idle) >= self.settings.collect.refresh_frames:
+            acts = not acts
+            self.ledger.forget_rate(idle)
+            self.refreshes += 1
+        self.acting_index, self.acting_source = i, acts
 
     def _refresh_deployed_source(self) -> None:
         """`deploy_refresh_frames`: the deployed source plays this episode if it has not acted
@@ -344,8 +361,10 @@ class Run:
                 extra[f"train_return_{actor}"] = self.ledger.last_return(actor)
             if self.source_floor is not None:  # how often a source's kept weights came back
                 extra["source_restores"] = self.source_floor.restores
-            if self.settings.deploy_refresh_frames is not None:
+            if self.settings.deploy_refresh_frames is not None:  # episodes a refresh played
                 extra["source_refreshes"] = self.refreshes
+            elif self.settings.collect.behaviour == "returns":  # of either actor
+                extra["refreshes"] = self.refreshes
         row = self.evaluator.evaluate(
             self.frames,
             self.updates,

@@ -18,6 +18,7 @@ OPTIONS_BEFORE = {
     "collector.source_probe_frames": None,
     "collector.random_probe": False,
     "collector.behaviour": "target",
+    "collector.refresh_frames": 5000,
     "deploy": "target",
     "deploy_refresh_frames": None,
     "init_target": "scratch",

@@ -19,7 +19,7 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
 
 
 # who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
-BEHAVIOURS = ("target", "worth", "guarded")
+BEHAVIOURS = ("target", "worth", "guarded", "returns")
 DEPLOYS = ("target", "worth", "returns")
 # how APT-RL's target actor (and critic) start their updates (`RunSettings.init_target`)
 INIT_TARGETS = ("scratch", "source", "guarded")
@@ -143,7 +143,12 @@ class CollectSettings:
     source's own updates see its own data (docs/design.md section 13). ``"guarded"``: as
     ``"worth"``, and the source's measured reward per step must also be at least the target
     actor's (`EpisodeLedger.source_earns_more`, the return guard's evidence), so that a
-    source whose critic still rates it by its source task does not play the episodes."""
+    source whose critic still rates it by its source task does not play the episodes.
+    ``"returns"``: at each episode's start, the candidate source if its last whole training
+    episode returned at least the target actor's last one (or either has none yet), else
+    pi_phi, by the returns alone; and whichever of the two has not acted for
+    `refresh_frames` frames plays the episode instead, its reward window emptied first, so
+    that both returns stay those of current weights (docs/design.md section 22)."""
 
     total_frames: int = 100_000
     frames_per_batch: int = 50
@@ -153,9 +158,11 @@ class CollectSettings:
     source_probe_frames: int | None = None
     random_probe: bool = False
     behaviour: str = "target"
+    refresh_frames: int = 5000
 
     def __post_init__(self) -> None:
         _choice("collector behaviour", self.behaviour, BEHAVIOURS)
+        _positive("refresh_frames", self.refresh_frames)
         _positive("total_frames", self.total_frames)
         _positive("frames_per_batch", self.frames_per_batch)
         _positive("init_random_frames", self.init_random_frames, allow_zero=True)

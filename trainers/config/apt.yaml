@@ -57,7 +57,9 @@ collector:
   behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the
                           # source if A_S - A_T > 0) | guarded (worth, and the source
                           # earned at least the target actor's reward per step) | target
-                          # (pi_phi, the paper)
+                          # (pi_phi, the paper) | returns (the actor of the larger last whole
+                          # training episode's return; design section 22)
+  refresh_frames: 5000    # behaviour=returns: an actor idle this many frames plays an episode
 deploy: returns           # the policy handed to the user (eval_return, checkpoint): returns
                           # (the source while its recent training frames earned at least the
                           # target actor's reward per step) | target (the paper) | worth (the

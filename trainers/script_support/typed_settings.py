@@ -132,6 +132,7 @@ def run_settings(
             source_probe_frames=apt.collector.source_probe_frames if apt else None,
             random_probe=bool(apt.collector.random_probe) if apt else False,
             behaviour=behaviour,
+            refresh_frames=apt.collector.refresh_frames if apt else 5000,
         ),
         optim=OptimSettings(
             lr=optim.lr,
