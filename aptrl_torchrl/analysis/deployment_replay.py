@@ -1,0 +1,63 @@
+"""Deployment rules replayed on an APT-RL run's logged evaluations.
+
+Which actor a run deploys (`RunSettings.deploy`) changes what it evaluates as `eval_return`
+and saves, never what it trains on (`deploy_refresh_frames` aside), and every evaluation row
+logs both actors' returns (`target_eval_return`, `source_eval_return`) and the last whole
+training episode's return of each (`train_return_source`, `train_return_target`). So a rule
+that reads only those can be replayed exactly on finished runs (docs/design.md section 22).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+REPLAYED_COLUMNS = (
+    "deployed_source",
+    "source_eval_return",
+    "target_eval_return",
+    "train_return_source",
+    "train_return_target",
+)
+
+
+def replayed_returns(metrics: pd.DataFrame) -> pd.DataFrame:
+    """Per evaluation row, the evaluation return each rule hands the user:
+
+    - ``logged``: the run's own pick (`deployed_source`);
+    - ``last_episode``: the source while its last whole training episode returned at least the
+      target actor's (or the target actor has none), else the target actor;
+    - ``better_actor``: the better of the two evaluations (uses evaluations: a bound no rule
+      from training data reaches);
+    - ``source``, ``target``: always that actor.
+    """
+    missing = [c for c in REPLAYED_COLUMNS if c not in metrics.columns]
+    if missing:
+        raise ValueError(f"metrics lack {missing}: a run of APT-RL with one source is needed.")
+    source, target = metrics["source_eval_return"], metrics["target_eval_return"]
+    by_source, by_target = metrics["train_return_source"], metrics["train_return_target"]
+    source_wins = by_target.isna() | (by_source >= by_target)
+    return pd.DataFrame(
+        {
+            "frames": metrics["frames"],
+            "logged": np.where(metrics["deployed_source"] == 1, source, target),
+            "last_episode": np.where(source_wins, source, target),
+            "better_actor": np.maximum(source, target),
+            "source": source,
+            "target": target,
+        }
+    )
+
+
+def replay_cell(folder: Path) -> pd.DataFrame:
+    """One row per seed of a results cell (`<cell>/seed*/metrics.csv`): each rule's mean
+    evaluation return over the run's evaluations, frame 0 included."""
+    rows = {}
+    for metrics in sorted(folder.glob("seed*/metrics.csv")):
+        replayed = replayed_returns(pd.read_csv(metrics)).drop(columns="frames")
+        rows[metrics.parent.name] = replayed.mean()
+    if not rows:
+        raise FileNotFoundError(f"no seed*/metrics.csv under {folder}.")
+    return pd.DataFrame(rows).T
