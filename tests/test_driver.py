@@ -472,6 +472,14 @@ def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
         for actor, reward in zip(("source", "random"), rewards, strict=False):
             run.ledger.rewards[actor].append(reward)
         assert run.evaluate(target, source)["eval_return"] == deployed.mean().item()
+    run.settings = replace(run.settings, deploy="episodes")  # by whole training episodes
+    cases = (({}, source), ({"target": 50.0}, target), ({"source": 40.0, "target": 50.0}, target))
+    cases += (({"source": 60.0, "target": 50.0}, source),)
+    for returns, deployed in cases:
+        run.ledger = EpisodeLedger()
+        run.ledger.returns = dict(returns)
+        run.ledger.rewards["source"].append(-100.0)  # rates per step play no part
+        assert run.evaluate(target, source)["eval_return"] == deployed.mean().item()
     with pytest.raises(ValueError, match="no source actor"):
         sac_run(tmp_path / "sac", 0, behaviour="worth")
 

@@ -262,10 +262,27 @@ class Run:
     @property
     def deployed_source_index(self) -> int:
         """The source that is, or would be, deployed: by measured returns (`deploy="returns"`:
-        `EpisodeLedger.best_source`), else the one that may act (`_acting_candidate`)."""
+        `EpisodeLedger.best_source`; `"episodes"`: the largest last training return), else the
+        one that may act (`_acting_candidate`)."""
         if self.settings.deploy == "returns":
             return self.ledger.best_source()
+        if self.settings.deploy == "episodes":
+            return self._best_source_by_last_return()
         return self._acting_candidate()
+
+    def _best_source_by_last_return(self) -> int:
+        """The source of the largest last whole training episode's return (0 without one)."""
+        ledger = self.ledger
+        returns = [ledger.last_return(source_actor_name(i)) for i in range(ledger.sources)]
+        known = [(r, -i) for i, r in enumerate(returns) if not math.isnan(r)]
+        return -max(known)[1] if known else 0
+
+    def _source_returned_more(self, i: int) -> bool:
+        """Source i's last whole training episode returned at least the target actor's, or
+        the target actor has none (`deploy="episodes"`, `behaviour="returns"`)."""
+        source = self.ledger.last_return(source_actor_name(i))
+        target = self.ledger.last_return("target")
+        return math.isnan(target) or source >= target
 
     @property
     def deploys_source(self) -> bool:
@@ -273,6 +290,8 @@ class Run:
         deploy = self.settings.deploy
         if deploy == "returns":
             return self.ledger.source_earns_more(self.deployed_source_index)
+        if deploy == "episodes":
+            return self._source_returned_more(self.deployed_source_index)
         if deploy == "worth":
             worths = self.source_worths
             return worths is None or worths[self.deployed_source_index] > 0
@@ -316,9 +335,8 @@ class Run:
         """`collector.behaviour="returns"`: the actor of the larger last whole-episode return
         acts; the other plays the episode if it has not acted for `refresh_frames` frames."""
         i = self._acting_candidate()
-        name = source_actor_name(i)
-        source, target = self.ledger.last_return(name), self.ledger.last_return("target")
-        acts = math.isnan(source) or math.isnan(target) or source >= target
+        name = source_actor_name(i)  # a source without a whole episode yet acts, to be measured
+        acts = math.isnan(self.ledger.last_return(name)) or self._source_returned_more(i)
         idle = "target" if acts else name
         if self.ledger.frames_since(idle) >= self.settings.collect.refresh_frames:
             acts = not acts

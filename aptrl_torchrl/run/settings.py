@@ -20,7 +20,7 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
 
 # who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
 BEHAVIOURS = ("target", "worth", "guarded", "returns")
-DEPLOYS = ("target", "worth", "returns")
+DEPLOYS = ("target", "worth", "returns", "episodes")
 # how APT-RL's target actor (and critic) start their updates (`RunSettings.init_target`)
 INIT_TARGETS = ("scratch", "source", "guarded")
 # which critic a source floor keeps with a source's best actor (`RunSettings.source_floor_critic`)
@@ -234,7 +234,10 @@ class RunSettings:
     frames earned at least the reward per step of the target actor's last 1000 (before the
     target actor acted: of the random warm-up's; before any frame: the source;
     `EpisodeLedger.source_earns_more`); ``"worth"``: the source while the last update
-    round's A_S - A_T is > 0 (and before any update), by the critics.
+    round's A_S - A_T is > 0 (and before any update), by the critics; ``"episodes"``: the source
+    while its last whole training episode returned at least the target actor's (or the
+    target actor has none), the evidence of `collector.behaviour="returns"`; a rate per step
+    favours an actor whose episodes end early (Ant, docs/design.md section 22).
     `deploy_refresh_frames` (``deploy="returns"``; None: off): when the deployed source has not
     acted for this many frames, it plays the next training episode, its reward window emptied
     first, so that the comparison and the source floor see the source's current weights; the

@@ -63,7 +63,9 @@ collector:
 deploy: returns           # the policy handed to the user (eval_return, checkpoint): returns
                           # (the source while its recent training frames earned at least the
                           # target actor's reward per step) | target (the paper) | worth (the
-                          # source while A_S - A_T > 0); both actors are logged
+                          # source while A_S - A_T > 0) | episodes (the source while its last
+                          # whole training episode returned at least the target actor's;
+                          # design section 22); both actors are logged
 deploy_refresh_frames: null # deploy=returns: a deployed source that has not acted for this
                           # many frames plays the next training episode, so its evidence is of
                           # its current weights (design section 22) | null: off
