@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 from tensordict import TensorDictBase
@@ -127,11 +128,19 @@ class EpisodeLedger:
         ]
         return max(others) if others else math.nan
 
-    def best_source(self) -> int:
-        """The source with the largest measured reward rate (source 0 without evidence)."""
-        rates = [self.reward_rate(source_actor_name(i)) for i in range(self.sources)]
-        known = [(rate, -i) for i, rate in enumerate(rates) if not math.isnan(rate)]
+    def best_source(self, measure: Callable[[str], float] | None = None) -> int:
+        """The source with the largest `measure` (an actor's name to a number, NaN without
+        evidence; default: `reward_rate`), source 0 without evidence."""
+        measure = self.reward_rate if measure is None else measure
+        values = [measure(source_actor_name(i)) for i in range(self.sources)]
+        known = [(value, -i) for i, value in enumerate(values) if not math.isnan(value)]
         return -max(known)[1] if known else 0
+
+    def source_returned_more(self, source: int) -> bool:
+        """Source `source`'s last whole training episode returned at least the target actor's
+        last one, or the target actor has none (`deploy="episodes"`, `behaviour="returns"`)."""
+        target = self.last_return("target")
+        return math.isnan(target) or self.last_return(source_actor_name(source)) >= target
 
     def source_earns_more(self, source: int | None = None) -> bool:
         """Source `source` (None: `best_source`) earned at least the other actor's reward per

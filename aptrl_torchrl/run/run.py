@@ -267,22 +267,8 @@ class Run:
         if self.settings.deploy == "returns":
             return self.ledger.best_source()
         if self.settings.deploy == "episodes":
-            return self._best_source_by_last_return()
+            return self.ledger.best_source(self.ledger.last_return)
         return self._acting_candidate()
-
-    def _best_source_by_last_return(self) -> int:
-        """The source of the largest last whole training episode's return (0 without one)."""
-        ledger = self.ledger
-        returns = [ledger.last_return(source_actor_name(i)) for i in range(ledger.sources)]
-        known = [(r, -i) for i, r in enumerate(returns) if not math.isnan(r)]
-        return -max(known)[1] if known else 0
-
-    def _source_returned_more(self, i: int) -> bool:
-        """Source i's last whole training episode returned at least the target actor's, or
-        the target actor has none (`deploy="episodes"`, `behaviour="returns"`)."""
-        source = self.ledger.last_return(source_actor_name(i))
-        target = self.ledger.last_return("target")
-        return math.isnan(target) or source >= target
 
     @property
     def deploys_source(self) -> bool:
@@ -291,7 +277,7 @@ class Run:
         if deploy == "returns":
             return self.ledger.source_earns_more(self.deployed_source_index)
         if deploy == "episodes":
-            return self._source_returned_more(self.deployed_source_index)
+            return self.ledger.source_returned_more(self.deployed_source_index)
         if deploy == "worth":
             worths = self.source_worths
             return worths is None or worths[self.deployed_source_index] > 0
@@ -336,12 +322,9 @@ class Run:
         acts; the other plays the episode if it has not acted for `refresh_frames` frames."""
         i = self._acting_candidate()
         name = source_actor_name(i)  # a source without a whole episode yet acts, to be measured
-        acts = math.isnan(self.ledger.last_return(name)) or self._source_returned_more(i)
-        idle = "target" if acts else name
-        if self.ledger.frames_since(idle) >= self.settings.collect.refresh_frames:
+        acts = math.isnan(self.ledger.last_return(name)) or self.ledger.source_returned_more(i)
+        if self._refreshes("target" if acts else name, self.settings.collect.refresh_frames):
             acts = not acts
-            self.ledger.forget_rate(idle)
-            self.refreshes += 1
         self.acting_index, self.acting_source = i, acts
 
     def _refresh_deployed_source(self) -> None:
@@ -351,11 +334,17 @@ class Run:
         if refresh is None or self.acting_source or not self.deploys_source:
             return
         i = self.deployed_source_index
-        name = source_actor_name(i)
-        if self.ledger.frames_since(name) >= refresh:
+        if self._refreshes(source_actor_name(i), refresh):
             self.acting_source, self.acting_index = True, i
-            self.ledger.forget_rate(name)
-            self.refreshes += 1
+
+    def _refreshes(self, actor: str, idle_frames: int) -> bool:
+        """`actor` has not acted for `idle_frames` frames: it is to play this episode, its
+        reward window (of older weights) is dropped, and the refresh is counted."""
+        if self.ledger.frames_since(actor) < idle_frames:
+            return False
+        self.ledger.forget_rate(actor)
+        self.refreshes += 1
+        return True
 
     def count_acting(self) -> None:
         """One frame after the warm-up, by the source or the target actor."""
