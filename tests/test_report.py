@@ -238,6 +238,19 @@ def test_every_algorithm_of_a_large_report_gets_its_own_line():
     assert len(looks) == len(names)
 
 
+def test_the_similarity_claims_compare_one_kind_of_target():
+    """HalfCheetah's damping targets where any ran, beside a reward target; else the kind
+    with the most targets, so Ant's legs get the fine-tuning and beta claims too."""
+    from aptrl_torchrl.analysis.report import default_family
+
+    cheetah = ["halfcheetah/reward/T1", "halfcheetah/damping/T1", "halfcheetah/damping/T4"]
+    assert default_family(cheetah) == ["halfcheetah/damping/T1", "halfcheetah/damping/T4"]
+    assert default_family(["ant/legs/T1", "ant/legs/T3"]) == ["ant/legs/T1", "ant/legs/T3"]
+    mixed = ["halfcheetah/reward/T1", "ant/legs/T1", "ant/legs/T3"]
+    assert default_family(mixed) == ["ant/legs/T1", "ant/legs/T3"]
+    assert default_family([]) == []
+
+
 def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     """`describe_apt` reads one `apt` run's config: the scripts' null source frames are half
     of the warm-up, a target actor started from the source is named, and so are the rate

@@ -132,6 +132,12 @@ def similarity_order(similarity: pd.DataFrame | None, tasks: Sequence[str]) -> l
     return sorted(tasks, key=lambda t: t.rsplit("/", 1)[-1])
 
 
+def similarity_basis(similarity: pd.DataFrame | None, tasks: Sequence[str]) -> str:
+    """What `similarity_order` ordered `tasks` by, for a claim's evidence."""
+    covered = similarity is not None and set(tasks) <= set(similarity["task"])
+    return "measured Xi^P" if covered else "level name"
+
+
 def claim_finetuning(
     results: ExperimentResults,
     family: Sequence[str],
@@ -151,12 +157,9 @@ def claim_finetuning(
         verdict = NOT_REPRODUCED
     else:
         verdict = INCONCLUSIVE
-    return Claim(
-        3,
-        text,
-        verdict,
-        f"Most similar: {order[0]}. AUC difference fine-tuning - APT-RL: " + _describe(pairs),
-    )
+    basis = similarity_basis(similarity, tasks)
+    evidence = f"Most similar ({basis}): {order[0]}. AUC difference fine-tuning - APT-RL: "
+    return Claim(3, text, verdict, evidence + _describe(pairs))
 
 
 def tau_gap(
@@ -191,9 +194,9 @@ def claim_tau_follows_similarity(
     taus = {t: difference(results, t, apt, "sac") for t in order}
     by_tau = sorted(order, key=lambda t: -taus[t].point)
     rho = stats.spearmanr(range(len(order)), [-taus[t].point for t in order]).statistic
-    source = "measured Xi^P" if similarity is not None else "damping level"
+    basis = similarity_basis(similarity, tasks)
     evidence = (
-        f"Similarity order ({source}): {', '.join(order)}; tau_auc order: {', '.join(by_tau)} "
+        f"Similarity order ({basis}): {', '.join(order)}; tau_auc order: {', '.join(by_tau)} "
         f"(Spearman {rho:+.2f}); tau_auc: " + "; ".join(f"{t}: {taus[t].format()}" for t in order)
     )
     gaps = [(a, b, tau_gap(results, a, b, apt=apt)) for a, b in zip(order, order[1:], strict=False)]
@@ -215,12 +218,13 @@ def seed_mean(values: np.ndarray, reps: int = REPS, seed: int = 0) -> Estimate:
 
 
 def claim_beta(results: ExperimentResults, family: Sequence[str], apt: str = "apt") -> Claim:
-    """On the damping targets (`family`; the paper expects beta to fall on an adversarial
-    one), per seed: the early drop 1 - min(first half of beta_t) / first beta_t and the late
-    level, the mean of the last three logged beta_t. A target drops when the drop's CI lies
-    above `BETA_DROP` (refuted when below), settles when the level's CI lies inside
-    `BETA_NEAR_ONE` (refuted when outside). Reproduced when every target drops and settles,
-    not reproduced when any target refutes either."""
+    """On the targets of one kind (`family`, HalfCheetah's damping targets in the paper,
+    which expects beta to fall on an adversarial one), per seed: the early drop
+    1 - min(first half of beta_t) / first beta_t and the late level, the mean of the last
+    three logged beta_t. A target drops when the drop's CI lies above `BETA_DROP` (refuted
+    when below), settles when the level's CI lies inside `BETA_NEAR_ONE` (refuted when
+    outside). Reproduced when every target drops and settles, not reproduced when any
+    target refutes either."""
     text = "beta drops early and settles near 1"
     low_one, high_one = BETA_NEAR_ONE
     rows, refuted, confirmed = [], False, True
@@ -244,7 +248,7 @@ def claim_beta(results: ExperimentResults, family: Sequence[str], apt: str = "ap
         return Claim(5, text, INCONCLUSIVE, "No APT-RL run of the family logged beta_t thrice.")
     verdict = NOT_REPRODUCED if refuted else REPRODUCED if confirmed else INCONCLUSIVE
     evidence = (
-        f"Seed means [95% CI] on the damping targets (drop: 1 - early min / first, needs > "
+        f"Seed means [95% CI] on the family's targets (drop: 1 - early min / first, needs > "
         f"{BETA_DROP:g}; level: mean of the last three, needs [{low_one:g}, {high_one:g}]): "
     )
     return Claim(5, text, verdict, evidence + "; ".join(rows))

@@ -324,14 +324,27 @@ def run_section(results: ExperimentResults, folder: Path) -> list[str]:
     return [*lines, ""]
 
 
+def default_family(tasks: Sequence[str]) -> list[str]:
+    """The targets of one kind that the similarity claims compare: the damping targets where
+    any ran (the paper's HalfCheetah family), else the kind with the most targets (Ant's
+    legs, Humanoid's body; the first such kind on a tie)."""
+    damping = [t for t in tasks if "/damping/" in f"/{t}"]
+    if damping:
+        return damping
+    kinds: dict[str, list[str]] = {}
+    for task in tasks:
+        kinds.setdefault(task.rsplit("/", 1)[0], []).append(task)
+    return max(kinds.values(), key=len, default=[])
+
+
 def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Path:
     """`<folder>/report.md` and its figures. `family`: the targets of one kind for the
-    similarity claims (default: the results' damping targets)."""
+    similarity claims (default: `default_family` of the results' targets)."""
     folder = Path(folder)
     np.random.seed(0)  # rliable's performance profiles draw from numpy's global generator
     results = ExperimentResults.load(folder)
     similarity = load_similarity(folder)
-    family = list(family or [t for t in results.tasks if "/damping/" in f"/{t}"])
+    family = list(family or default_family(results.tasks))
     planned = planned_tasks(folder)
     lines = [
         f"# {folder.name}: reduced-scale reproduction",
