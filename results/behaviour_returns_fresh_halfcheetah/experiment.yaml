@@ -151,7 +151,6 @@ grid:
   - halfcheetah/damping/T4
   algorithms:
   - apt_returns
-  - apt
   - sac
 - tasks:
   - halfcheetah/damping/T4
@@ -162,3 +161,8 @@ grid:
   - halfcheetah/damping/T4
   algorithms:
   - zeroshot
+- tasks:
+  - halfcheetah/reward/T1
+  - halfcheetah/damping/T4
+  algorithms:
+  - apt

@@ -17,10 +17,12 @@ algorithms:
     script: apt
     overrides: [collector.behaviour=returns, tau.mode=off, collector.init_random_frames=2000,
                 eval.interval=1500]
-grid:
+grid:                       # launch order: the cells B2's rules need first, the default last
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
-    algorithms: [apt_returns, apt, sac]
+    algorithms: [apt_returns, sac]
   - tasks: [halfcheetah/damping/T4]
     algorithms: [finetune]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]  # deterministic: one seed
     algorithms: [zeroshot]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T4]
+    algorithms: [apt]
