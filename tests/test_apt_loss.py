@@ -120,9 +120,9 @@ def set_linear_critic(params, w: torch.Tensor, offsets) -> None:
 def worth_loss(w_target, w_source, source_offsets, **options) -> APTLoss:
     """`known_loss` with advantage="worth" and the source's own critic Q_S(s, a) = w_source . a
     + source_offsets[k] (target critic: offsets 0.5, -0.25)."""
+    options.setdefault("advantage", "worth")
     loss = known_loss(
         w_target,
-        advantage="worth",
         source_critic="own",
         source_qvalue_network=make_critic(OBS, ACT, hidden=()),
         **options,
@@ -147,6 +147,46 @@ def test_worth_beta_against_known_critics(mode_actions, reduction):
     torch.testing.assert_close(out["advantage_source"], 0.01 * value_source.mean())
     torch.testing.assert_close(out["advantage_target"], 0.01 * value_target.mean())
     torch.testing.assert_close(out["beta"], beta.mean())
+
+
+def improvement_loss(w_target, w_source, **options) -> APTLoss:
+    """`worth_loss` with advantage="improvement" (source critic offsets 30, 20)."""
+    return worth_loss(w_target, w_source, (30.0, 20.0), advantage="improvement", **options)
+
+
+@pytest.mark.parametrize("reduction", ["batch", "sample"])
+def test_improvement_beta_judges_both_actions_by_the_source_critic(mode_actions, reduction):
+    """A_S - A_T = (1 - gamma) ([Q_S(a_mu) - alpha log mu] - [Q_S(a_pi) - alpha log pi]):
+    both actions under the source's own critic; the target critic plays no part."""
+    w_source = torch.tensor([-0.4, 2.0])
+    batch = random_batch(64)
+    outs = []
+    for w_target in (torch.tensor([0.7, -1.3]), torch.tensor([-5.0, 9.0])):
+        loss = improvement_loss(w_target, w_source, beta_reduction=reduction)
+        outs.append(loss(batch.clone()))
+    a_pi, a_mu = modes(loss, batch["observation"])
+    adv_source = 0.01 * (a_mu @ w_source + 20.0 - ALPHA * a_mu.sum(-1))
+    adv_target = 0.01 * (a_pi @ w_source + 20.0 - ALPHA * a_pi.sum(-1))
+    gap = adv_source - adv_target
+    beta = torch.exp(gap.mean()).expand(64) if reduction == "batch" else torch.exp(gap)
+    for out in outs:
+        torch.testing.assert_close(out["advantage_source"], adv_source.mean())
+        torch.testing.assert_close(out["advantage_target"], adv_target.mean())
+        torch.testing.assert_close(out["beta"], beta.mean())
+    assert outs[0]["loss_actor"] != outs[1]["loss_actor"]  # the target critics did differ
+
+
+def test_improvement_needs_the_source_critic_and_one_source():
+    with pytest.raises(ValueError, match="improvement.*own critic"):
+        known_loss(torch.ones(ACT), advantage="improvement")
+    with pytest.raises(ValueError, match="supports one source"):
+        APTLoss(
+            small_actor(0),
+            small_critic(1),
+            [small_actor(2), small_actor(3)],
+            advantage="improvement",
+            source_qvalue_network=[small_critic(4), small_critic(5)],
+        )
 
 
 @pytest.mark.parametrize("offset, above_one", [(150.0, True), (-150.0, False)])

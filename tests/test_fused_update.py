@@ -125,6 +125,8 @@ OPTIONS = [
     {"advantage": "authors"},
     {"advantage": "worth"},
     {"advantage": "worth", "beta_reduction": "sample"},
+    {"advantage": "improvement"},
+    {"advantage": "improvement", "beta_reduction": "sample", "return_guard": True},
     {"j2": "bce"},
     {"beta_grad": True},
     {"beta_grad": True, "source_critic": "shared", "advantage": "q"},

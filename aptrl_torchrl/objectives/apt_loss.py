@@ -18,7 +18,9 @@ option                 default                             alternatives
 ``advantage``          ``"soft"``: Algorithm 1's eq.        ``"q"``: eq. `eq:adv_old`;
                        `eq:adv` (paper)                     ``"authors"``: the authors' code;
                                                             ``"worth"``: each policy's soft
-                                                            value under its own critic
+                                                            value under its own critic;
+                                                            ``"improvement"``: both actions
+                                                            under the source's own critic
 ``j2``                 ``"cross_entropy"``: -log pi(a_mu)   ``"bce"``: the authors' code
                        (paper)
 ``beta_reduction``     ``"batch"``: one beta per step       ``"sample"``: a weight per sample
@@ -153,7 +155,9 @@ class APTLoss(SACLoss):
             eq. `eq:adv`), ``"q"`` (eq. `eq:adv_old`), ``"authors"`` (Q - (Q_target - alpha
             log p), the authors' code) or ``"worth"`` ((1 - gamma) times the source's soft value
             under its own critic minus the target actor's under the target critic: beta > 1
-            where the source is worth more on the target; needs ``source_critic="own"``).
+            where the source is worth more on the target; needs ``source_critic="own"``) or
+            ``"improvement"`` (as ``"worth"``, with the target actor's action also judged by
+            the source's own critic, which pi_phi does not maximise; one source only).
         j2: ``"cross_entropy"`` (default): J2 = E_mu[-log pi(a_mu|s)], the paper's;
             ``"bce"``: BCE(sigmoid(a_pi), a_mu) on reparametrised samples, the authors' code.
         beta_reduction: ``"batch"``: one beta per gradient step, exp of the batch mean of
@@ -281,11 +285,17 @@ class APTLoss(SACLoss):
         if source_update_start < 0:
             raise ValueError(f"source_update_start must be >= 0, got {source_update_start}.")
         own = sync_source and source_critic == "own"
-        if advantage == "worth" and (not own or beta_grad):
+        if advantage in ("worth", "improvement") and (not own or beta_grad):
             raise ValueError(
-                "advantage='worth' measures the source under its own critic: it needs "
+                f"advantage={advantage!r} measures the source under its own critic: it needs "
                 "sync_source=True, source_critic='own' and beta_grad=False; with other "
                 "options choose another advantage (e.g. 'soft', the paper's eq. eq:adv)."
+            )
+        if advantage == "improvement" and len(sources) > 1:
+            raise ValueError(
+                "advantage='improvement' judges pi's action by each source's own critic, "
+                "one A_T per source; it supports one source. With several sources choose "
+                "advantage='worth'."
             )
         if own and any(critic is None for critic in source_critics):
             raise ValueError(
@@ -472,10 +482,10 @@ class APTLoss(SACLoss):
         )
         return both[0], both[1:]
 
-    def _own_q_mu(self, tensordict, mu: _Draw, i: int) -> Tensor:
-        """min Q_S(s, a_mu) of source `i`'s own critic, its weights detached."""
+    def _own_q(self, tensordict, action: Tensor, i: int) -> Tensor:
+        """min Q_S(s, action) of source `i`'s own critic, its weights detached."""
         params = self.source_params(i, "qvalue").detach()
-        return self._min_q(tensordict, mu.action, params, self._vmap_source_critics[i])
+        return self._min_q(tensordict, action, params, self._vmap_source_critics[i])
 
     def _sample_sources(self, tensordict, grad: bool) -> list[_Draw]:
         """A reparametrised action of each source (differentiable in psi with `grad`)."""
@@ -524,7 +534,9 @@ class APTLoss(SACLoss):
         source_alphas = self._source_alphas  # [S]
         q_mu_own = None
         if self.own_source_critic:
-            q_mu_own = torch.stack([self._own_q_mu(tensordict, mu, i) for i, mu in enumerate(mus)])
+            q_mu_own = torch.stack(
+                [self._own_q(tensordict, mu.action, i) for i, mu in enumerate(mus)]
+            )
             out["loss_source_qvalue"] = sum(
                 self._critic_loss(
                     tensordict,
@@ -537,6 +549,9 @@ class APTLoss(SACLoss):
                 )[0]
                 for i, actor in enumerate(self.source_actors)
             )
+        q_pi_own = None
+        if self.transfer.advantage == "improvement":  # pi's action under the source's critic
+            q_pi_own = self._own_q(tensordict, pi.action.detach(), 0).unsqueeze(0)
         if self.source_alpha == "own":
             log_mu = torch.stack([mu.log_prob for mu in mus])  # [S, B]
             out["loss_source_alpha"] = (
@@ -565,6 +580,7 @@ class APTLoss(SACLoss):
             source_rate_gap=self.source_rate_gap,
             redraw=lambda: self._redraw(tensordict),
             target_values=lambda a_pi, a_mu: self._target_values(tensordict, a_pi, a_mu),
+            q_pi_own=q_pi_own,
         )
         out.update((key, terms[key].mean()) for key in LOSS_TERMS if key in terms)
         if torch.is_grad_enabled() and self.update_order == "parallel":

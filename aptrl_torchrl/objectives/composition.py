@@ -69,6 +69,7 @@ def transfer_terms(
     source_rate_gap: Tensor | None = None,
     redraw: Redraw | None = None,
     target_values: TargetValues | None = None,
+    q_pi_own: Tensor | None = None,
 ) -> dict[str, Tensor]:
     """APT-RL's terms per sample, from the actors' draws and the critics' values.
 
@@ -90,6 +91,8 @@ def transfer_terms(
         redraw: with ``options.beta_grad``, the advantages' own draws (pi's differentiable,
             the sources' detached), so that the gradient of beta * J2 is unbiased.
         target_values: the target critic's values at (a_pi, a_mu), for ``"authors"``.
+        q_pi_own: min Q_S(s, a_pi) of each source's own critic [S, ..., B], weights and a_pi
+            detached, for ``"improvement"``.
 
     With several sources, ``options.source_choice="all"`` sums every source's beta_i * J2_i;
     ``"cup"`` keeps, at each sample, only the source with the largest positive A_S - A_T
@@ -106,9 +109,19 @@ def transfer_terms(
         temperature = alpha if source_alpha is None else source_alpha
         loss = F.sac_actor_loss(mu.log_prob, q_source, temperature)
         out["loss_source_actor"] = (loss if source_update.started else loss * 0.0).sum(0)
-    if options.advantage == "worth":  # each actor under the critic that evaluates it
+    if options.advantage in ("worth", "improvement"):
+        # worth: each actor under the critic that evaluates it; improvement: both under Q_S
+        if options.advantage == "improvement" and q_pi_own is None:
+            raise ValueError("advantage='improvement' needs Q_S(s, a_pi) (`q_pi_own`).")
+        q_pi_adv = q_pi if options.advantage == "worth" else q_pi_own
         advantage_source, advantage_target = F.advantages(
-            "worth", alpha, q_pi, pi.log_prob, q_mu_own, mu.log_prob, value_scale=value_scale
+            options.advantage,
+            alpha,
+            q_pi_adv,
+            pi.log_prob,
+            q_mu_own,
+            mu.log_prob,
+            value_scale=value_scale,
         )
     else:
         adv = (pi, mu, q_pi, q_mu)

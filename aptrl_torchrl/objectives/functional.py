@@ -24,7 +24,7 @@ LOG_2 = math.log(2.0)
 # SafeTanh's clamp of tanh inside (-1, 1) (torchrl's TanhNormal samples)
 ACTION_EPS = torch.finfo(torch.float32).resolution
 
-ADVANTAGE_FORMS = ("soft", "q", "authors", "worth")
+ADVANTAGE_FORMS = ("soft", "q", "authors", "worth", "improvement")
 J2_FORMS = ("cross_entropy", "bce")
 BETA_REDUCTIONS = ("batch", "sample")
 SOURCE_CHOICES = ("all", "cup")
@@ -136,6 +136,12 @@ def advantages(
       so beta > 1 exactly where following the source is worth more, and it does not fall
       merely because pi has caught up with its own critic. The caller passes Q_S(s, a_mu)
       as `q_mu` and (1 - gamma) as `value_scale`.
+    * ``"improvement"`` (this library's, an option; docs/design.md section 22): as ``"worth"``
+      but the target actor's action is judged by the source's own critic too, A_T = (1 -
+      gamma) [Q_S(s, a_pi) - alpha log pi(a_pi|s)]: the soft one-step improvement test of
+      pi over mu (policy improvement under mu's soft value). pi_phi is trained on the target
+      critic, not on Q_S, so A_T does not carry pi's exploitation of the critic it maximises.
+      The caller passes Q_S(s, a_pi) as `q_pi` and Q_S(s, a_mu) as `q_mu`.
 
     log_mu is the source's log-prob of its own action. The source's side is detached; the
     target's too, unless `differentiable` (the authors' gradient through beta into phi).
@@ -149,7 +155,7 @@ def advantages(
             raise ValueError("advantage='authors' needs the target critic's values.")
         return q_mu - (target_q_mu - alpha * log_mu), q_pi - (target_q_pi - alpha * log_pi)
     value = soft_state_value(q_pi, log_pi, alpha)
-    if form == "worth":
+    if form in ("worth", "improvement"):  # they differ in the critic the caller passes
         return value_scale * soft_state_value(q_mu, log_mu, alpha), value_scale * value
     if form == "soft":
         return soft_state_value(q_mu, log_mu, alpha) - value, soft_state_value(

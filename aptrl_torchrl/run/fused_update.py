@@ -560,6 +560,9 @@ class FusedUpdate(nn.Module):
         if self.own_source_critic:
             out["loss_source_qvalue"] = self._source_critic_loss(batch, source_alphas, draw)
             q_mu_own = self._own_q(obs, mu.action)
+        q_pi_own = None  # `advantage="improvement"`: pi's action under the source's critic
+        if self.transfer.advantage == "improvement":
+            q_pi_own = self._own_q(obs, pi.action.detach().expand(self.s, *pi.action.shape))
         if self.source_alpha == "own":
             log_alphas = self.source_log_alpha.transpose(0, 1).unsqueeze(-1)  # [S, K, 1]
             out["loss_source_alpha"] = (
@@ -607,6 +610,7 @@ class FusedUpdate(nn.Module):
             source_rate_gap=self.source_rate_gap,
             redraw=redraw,
             target_values=target_values,
+            q_pi_own=q_pi_own,
         )
         out.update((key, terms[key].mean(-1)) for key in LOSS_TERMS if key in terms)
         out.update(source_diagnostics(terms, self.s, lambda t: t.mean(-1)))

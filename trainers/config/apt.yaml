@@ -15,6 +15,7 @@ loss:
   beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)
   advantage: worth        # worth (each actor's soft value under its own critic; design
                           # section 13) | soft (eq:adv, the paper) | q (eq:adv_old) | authors
+                          # | improvement (both actions under the source's critic; section 22)
   j2: cross_entropy       # cross_entropy (paper: -log pi(a_mu|s)) | bce (authors' code)
   beta_reduction: batch   # batch (one beta per step) | sample
   beta_max: 100.0         # upper clip of beta_t = exp(A_S - A_T)
