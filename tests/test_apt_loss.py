@@ -118,8 +118,8 @@ def set_linear_critic(params, w: torch.Tensor, offsets) -> None:
 
 
 def worth_loss(w_target, w_source, source_offsets, **options) -> APTLoss:
-    """`known_loss` with advantage="worth" and the source's own critic Q_S(s, a) = w_source . a
-    + source_offsets[k] (target critic: offsets 0.5, -0.25)."""
+    """`known_loss` with advantage="worth" (unless `options` name another) and the source's own
+    critic Q_S(s, a) = w_source . a + source_offsets[k] (target critic: offsets 0.5, -0.25)."""
     options.setdefault("advantage", "worth")
     loss = known_loss(
         w_target,
@@ -149,11 +149,6 @@ def test_worth_beta_against_known_critics(mode_actions, reduction):
     torch.testing.assert_close(out["beta"], beta.mean())
 
 
-def improvement_loss(w_target, w_source, **options) -> APTLoss:
-    """`worth_loss` with advantage="improvement" (source critic offsets 30, 20)."""
-    return worth_loss(w_target, w_source, (30.0, 20.0), advantage="improvement", **options)
-
-
 @pytest.mark.parametrize("reduction", ["batch", "sample"])
 def test_improvement_beta_judges_both_actions_by_the_source_critic(mode_actions, reduction):
     """A_S - A_T = (1 - gamma) ([Q_S(a_mu) - alpha log mu] - [Q_S(a_pi) - alpha log pi]):
@@ -162,7 +157,9 @@ def test_improvement_beta_judges_both_actions_by_the_source_critic(mode_actions,
     batch = random_batch(64)
     outs = []
     for w_target in (torch.tensor([0.7, -1.3]), torch.tensor([-5.0, 9.0])):
-        loss = improvement_loss(w_target, w_source, beta_reduction=reduction)
+        loss = worth_loss(
+            w_target, w_source, (30.0, 20.0), advantage="improvement", beta_reduction=reduction
+        )
         outs.append(loss(batch.clone()))
     a_pi, a_mu = modes(loss, batch["observation"])
     adv_source = 0.01 * (a_mu @ w_source + 20.0 - ALPHA * a_mu.sum(-1))

@@ -551,7 +551,8 @@ class APTLoss(SACLoss):
             )
         q_pi_own = None
         if self.transfer.advantage == "improvement":  # pi's action under the source's critic
-            q_pi_own = self._own_q(tensordict, pi.action.detach(), 0).unsqueeze(0)
+            a_pi = pi.action.detach()
+            q_pi_own = torch.stack([self._own_q(tensordict, a_pi, i) for i in range(len(mus))])
         if self.source_alpha == "own":
             log_mu = torch.stack([mu.log_prob for mu in mus])  # [S, B]
             out["loss_source_alpha"] = (
