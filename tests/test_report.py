@@ -30,6 +30,7 @@ from aptrl_torchrl.analysis.statistics import (
     curve_bands,
     difference_band,
     improvement_probability,
+    performance_profiles,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -86,6 +87,26 @@ def test_statistics_have_their_known_values():
     curves = np.random.default_rng(0).normal(size=(6, 1, 4))
     m, lo, hi = curve_bands({"x": curves})["x"]
     assert np.allclose(m, curves.mean(axis=(0, 1))) and np.all(lo <= m) and np.all(m <= hi)
+
+
+def test_an_interval_depends_on_its_own_scores_only():
+    """rliable draws from numpy's global generator: an interval must not change with what was
+    drawn before it, nor with the other algorithms beside it, and the caller's generator is
+    left as it was."""
+    x = np.random.default_rng(1).normal(size=(5, 1))
+    y = np.random.default_rng(2).normal(size=(5, 1))
+    np.random.seed(3)
+    alone = aggregate_estimates({"x": x})["x"]
+    before = np.random.get_state()[1].copy()
+    np.random.random(7)  # a different global state
+    beside = aggregate_estimates({"y": y, "x": x})["x"]
+    assert beside == alone
+    np.random.seed(3)
+    improvement_probability(x, y)
+    assert np.array_equal(np.random.get_state()[1], before)
+    profile = performance_profiles({"x": x}, [0.0])[1]["x"]
+    np.random.random(5)
+    assert np.array_equal(performance_profiles({"y": y, "x": x}, [0.0])[1]["x"], profile)
 
 
 def test_differences_and_claims_follow_the_known_gains(tmp_path):

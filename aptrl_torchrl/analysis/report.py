@@ -341,7 +341,6 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     """`<folder>/report.md` and its figures. `family`: the targets of one kind for the
     similarity claims (default: `default_family` of the results' targets)."""
     folder = Path(folder)
-    np.random.seed(0)  # rliable's performance profiles draw from numpy's global generator
     results = ExperimentResults.load(folder)
     similarity = load_similarity(folder)
     family = list(family or default_family(results.tasks))

@@ -10,8 +10,8 @@ by the report, not here.
 from __future__ import annotations
 
 import os
-import warnings
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,22 +44,32 @@ AGGREGATES: Mapping[str, Callable[[np.ndarray], float]] = {
 }
 
 
-def _state(seed: int) -> np.random.RandomState:
-    return np.random.RandomState(seed)
+@contextmanager
+def _seeded(seed: int) -> Iterator[None]:
+    """numpy's global generator seeded with `seed` inside, as it was outside. rliable 1.2's
+    bootstraps draw their indices from it (`np.random.choice`) and ignore `random_state`, so
+    without this an interval would depend on whatever drew before it."""
+    state = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        yield
+    finally:
+        np.random.set_state(state)
 
 
-def _quiet(function: Callable) -> Callable:
-    """rliable hands `random_state` to arch, which warns that it is deprecated."""
+def _interval_estimates(
+    scores: Mapping[str, object], function: Callable, reps: int, seed: int
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """rliable's point estimates and percentile intervals, each key's drawn on its own from
+    `seed`: one algorithm's interval does not change when another is added."""
+    points, intervals = {}, {}
+    for key, value in scores.items():
+        with _seeded(seed):
+            point, interval = library.get_interval_estimates({key: value}, function, reps=reps)
+        points[key], intervals[key] = point[key], interval[key]
+    return points, intervals
 
-    def wrapper(*args, **kwargs):
-        with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message="random_state is deprecated")
-            return function(*args, **kwargs)
 
-    return wrapper
-
-
-@_quiet
 def aggregate_estimates(
     scores: Mapping[str, np.ndarray],
     aggregate: str = "IQM",
@@ -69,26 +79,25 @@ def aggregate_estimates(
     """`aggregate` (IQM, mean or median over all runs and tasks) of each algorithm's
     (runs, tasks) scores, with its CI."""
     function = AGGREGATES[aggregate]
-    points, intervals = library.get_interval_estimates(
+    points, intervals = _interval_estimates(
         {k: np.asarray(v, dtype=float) for k, v in scores.items()},
         lambda x: np.array([function(x)]),
-        reps=reps,
-        random_state=_state(seed),
+        reps,
+        seed,
     )
     return {k: Estimate(float(points[k][0]), *map(float, intervals[k][:, 0])) for k in scores}
 
 
-@_quiet
 def curve_bands(
     curves: Mapping[str, np.ndarray], reps: int = REPS, seed: int = 0
 ) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Mean over runs (and tasks) at each point of (runs, tasks, points) curves: (mean, low,
     high) arrays of the points' length."""
-    points, intervals = library.get_interval_estimates(
+    points, intervals = _interval_estimates(
         {k: np.asarray(v, dtype=float) for k, v in curves.items()},
         lambda x: x.mean(axis=(0, 1)),
-        reps=reps,
-        random_state=_state(seed),
+        reps,
+        seed,
     )
     return {k: (points[k], intervals[k][0], intervals[k][1]) for k in curves}
 
@@ -119,28 +128,33 @@ def difference_band(
     return contrast_band([algorithm, base], [1.0, -1.0], reps, seed)
 
 
-@_quiet
 def improvement_probability(
     x: np.ndarray, y: np.ndarray, reps: int = REPS, seed: int = 0
 ) -> Estimate:
     """P(X > Y): the probability that a run of algorithm X beats a run of Y on a task
     (ties count half), averaged over tasks; x and y are (runs, tasks)."""
-    points, intervals = library.get_interval_estimates(
+    points, intervals = _interval_estimates(
         {"xy": [np.asarray(x, dtype=float), np.asarray(y, dtype=float)]},
         lambda a, b: np.array([metrics.probability_of_improvement(a, b)]),
-        reps=reps,
-        random_state=_state(seed),
+        reps,
+        seed,
     )
     return Estimate(float(points["xy"][0]), *map(float, intervals["xy"][:, 0]))
 
 
-@_quiet
 def performance_profiles(
-    scores: Mapping[str, np.ndarray], thresholds: Sequence[float], reps: int = REPS
+    scores: Mapping[str, np.ndarray],
+    thresholds: Sequence[float],
+    reps: int = REPS,
+    seed: int = 0,
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """The fraction of runs whose score exceeds each threshold, with CIs (rliable)."""
-    return library.create_performance_profile(
-        {k: np.asarray(v, dtype=float) for k, v in scores.items()},
-        np.asarray(thresholds),
-        reps=reps,
-    )
+    """The fraction of runs whose score exceeds each threshold, with CIs (rliable), each
+    algorithm's drawn on its own from `seed`."""
+    profiles, intervals = {}, {}
+    for key, value in scores.items():
+        with _seeded(seed):
+            profile, interval = library.create_performance_profile(
+                {key: np.asarray(value, dtype=float)}, np.asarray(thresholds), reps=reps
+            )
+        profiles[key], intervals[key] = profile[key], interval[key]
+    return profiles, intervals
