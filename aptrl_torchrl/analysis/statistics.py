@@ -57,17 +57,29 @@ def _seeded(seed: int) -> Iterator[None]:
         np.random.set_state(state)
 
 
+def _each_alone(
+    scores: Mapping[str, object],
+    estimate: Callable[[dict], tuple[dict, dict]],
+    seed: int,
+) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """`estimate` (an rliable call on a {key: scores} dict, returning two dicts by key) for
+    each key on its own, drawn from `seed`: one algorithm's interval does not change when
+    another is added."""
+    first, second = {}, {}
+    for key, value in scores.items():
+        with _seeded(seed):
+            a, b = estimate({key: value})
+        first[key], second[key] = a[key], b[key]
+    return first, second
+
+
 def _interval_estimates(
     scores: Mapping[str, object], function: Callable, reps: int, seed: int
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """rliable's point estimates and percentile intervals, each key's drawn on its own from
-    `seed`: one algorithm's interval does not change when another is added."""
-    points, intervals = {}, {}
-    for key, value in scores.items():
-        with _seeded(seed):
-            point, interval = library.get_interval_estimates({key: value}, function, reps=reps)
-        points[key], intervals[key] = point[key], interval[key]
-    return points, intervals
+    """rliable's point estimates and percentile intervals, each key's on its own."""
+    return _each_alone(
+        scores, lambda one: library.get_interval_estimates(one, function, reps=reps), seed
+    )
 
 
 def aggregate_estimates(
@@ -150,11 +162,8 @@ def performance_profiles(
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """The fraction of runs whose score exceeds each threshold, with CIs (rliable), each
     algorithm's drawn on its own from `seed`."""
-    profiles, intervals = {}, {}
-    for key, value in scores.items():
-        with _seeded(seed):
-            profile, interval = library.create_performance_profile(
-                {key: np.asarray(value, dtype=float)}, np.asarray(thresholds), reps=reps
-            )
-        profiles[key], intervals[key] = profile[key], interval[key]
-    return profiles, intervals
+    return _each_alone(
+        {k: np.asarray(v, dtype=float) for k, v in scores.items()},
+        lambda one: library.create_performance_profile(one, np.asarray(thresholds), reps=reps),
+        seed,
+    )
