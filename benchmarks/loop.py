@@ -9,7 +9,9 @@ frames:
 * ``sac``: one scratch-SAC run, `EagerUpdater` (torchrl `SACLoss`, Adam, `SoftUpdate`);
 * ``apt``: one APT-RL run, `EagerUpdater` (torchrl `APTLoss`, `fast=false`);
 * ``apt-fast``: one APT-RL run, `FusedUpdater` (`fast=true`);
-* ``apt-fast-K``: K APT-RL runs, one `FusedUpdater` (`seeds=[...]`); frames/s counts all runs.
+* ``apt-fast-K``: K APT-RL runs, one `FusedUpdater` (`seeds=[...]`); frames/s counts all runs;
+* with `--compile`, ``apt-fast-c`` and ``apt-fast-K-c``: the same with `compile=true` (the
+  compile is paid in the warm-up, and timed there).
 
 Variants alternate in chunks of `--frames` frames per run, `--rounds` times, after a warm-up
 past the random frames; the table gives total frames/s, the time split into env (env steps and
@@ -85,7 +87,8 @@ def build(name: str, runs: int, folder: Path, device: str, eval_interval: int | 
     members = [
         make_run(algorithm, seed, folder / name, device, eval_interval) for seed in range(runs)
     ]
-    driver = Driver([make_updater(members, fast=name.startswith("apt-fast"))], progress_bar=False)
+    fast, compile = name.startswith("apt-fast"), name.endswith("-c")
+    driver = Driver([make_updater(members, fast=fast, compile=compile)], progress_bar=False)
     driver.start()
     return driver
 
@@ -113,6 +116,7 @@ def main() -> None:
         help="include evaluation (5 episodes of 1000 steps, target and source) every N frames",
     )
     parser.add_argument("--env-steps", action="store_true", help="print env_steps.py first")
+    parser.add_argument("--compile", action="store_true", help="also the compiled fused variants")
     args = parser.parse_args()
     warnings.filterwarnings("ignore")
     torch.set_num_threads(args.threads)
@@ -122,13 +126,16 @@ def main() -> None:
     variants["apt-fast"] = 1
     if args.ensemble:
         variants[f"apt-fast-{args.ensemble}"] = args.ensemble
+    if args.compile:
+        variants.update({f"{name}-c": runs for name, runs in variants.items() if "fast" in name})
     with tempfile.TemporaryDirectory() as tmp:
         drivers = {
             name: build(name, runs, Path(tmp), args.device, args.eval_interval)
             for name, runs in variants.items()
         }
-        for driver in drivers.values():  # past the random frames, and a warm-up
-            advance(driver, 300)
+        warmups = {}
+        for name, driver in drivers.items():  # past the random frames, and a warm-up
+            warmups[name] = advance(driver, 300)
             driver.timings.clear()
         walls = dict.fromkeys(drivers, 0.0)
         for _ in range(args.rounds):
@@ -141,6 +148,7 @@ def main() -> None:
         f"device={device} eval every {args.eval_interval or 'never'}"
     )
     columns = ("frames/s", "env", "buffer", "update", "eval", "update %", "eval %", "vs fast")
+    columns += ("warm-up",)
     print(f"{'variant':<12}" + "".join(f"{c:>9}" for c in columns))
     base = frames_each / walls["apt-fast"]
     for name, driver in drivers.items():
@@ -150,6 +158,7 @@ def main() -> None:
         print(
             f"{name:<12}{rate:>9.1f}{t['env']:>8.1f}s{t['buffer']:>8.1f}s{t['update']:>8.1f}s"
             f"{t['eval']:>8.1f}s{100 * share:>8.1f}%{100 * eval_share:>8.1f}%{rate / base:>8.2f}x"
+            f"{warmups[name]:>8.1f}s"
         )
 
 

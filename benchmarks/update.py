@@ -3,6 +3,7 @@
     python benchmarks/update.py --threads 1 --rounds 7 --steps 100
     python benchmarks/update.py --threads 2 --ensemble 1,2,4,8    # K runs in one ensemble
     python benchmarks/update.py --threads 1 --orders 5            # update_order, K=5 runs
+    python benchmarks/update.py --threads 2 --compile 1,5         # torch.compile, K=1 and K=5
 
 "FusedAPT" is the trainers' fast path (`aptrl_torchrl.run.fused_update.FusedUpdate`, `fast=true`)
 on one run; with `--ensemble`, K APT runs share one `FusedUpdate` and the table gives the total
@@ -133,9 +134,17 @@ def make_loss(name: str, hidden: tuple[int, ...], **apt_options) -> SACLoss:
     return loss
 
 
-def make_fused_update(hidden: tuple[int, ...], runs: int = 1, update_order: str = "parallel"):
+def make_fused_update(
+    hidden: tuple[int, ...],
+    runs: int = 1,
+    update_order: str = "parallel",
+    compile: bool = False,
+    device: str = "cpu",
+):
     losses = [make_loss("APTLoss", hidden, update_order=update_order) for _ in range(runs)]
-    fused = FusedUpdate(losses, lr=3e-4, alpha_lr=3e-4)
+    fused = FusedUpdate(losses, lr=3e-4, alpha_lr=3e-4).to(device)
+    if compile:
+        fused.compile_terms()
 
     def update(batch: TensorDict) -> None:
         fused.step(batch.expand(runs, *batch.shape))
@@ -185,6 +194,8 @@ def main() -> None:
     parser.add_argument("--settings", default="ab")
     parser.add_argument("--ensemble", default="", help="comma-separated K, e.g. 1,2,4,8")
     parser.add_argument("--orders", type=int, default=0, help="K runs: parallel vs sequential")
+    parser.add_argument("--compile", default="", help="comma-separated K: eager vs compiled")
+    parser.add_argument("--device", default="cpu", help="cpu | cuda (with --compile)")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     warnings.filterwarnings("ignore")
@@ -194,6 +205,9 @@ def main() -> None:
         return
     if args.orders:
         orders_table(args, args.orders)
+        return
+    if args.compile:
+        compile_table(args, [int(k) for k in args.compile.split(",")])
         return
     variants = ("SACLoss", "APTLoss", "FusedAPT", "PlainSAC")
     print(f"{'setting':<8}{'variant':<10}{'updates/s':>10}{'vs SACLoss':>12}{'vs PlainSAC':>13}")
@@ -232,6 +246,34 @@ def orders_table(args, k: int) -> None:
         rates = interleaved_rates(updates, make_batch(batch_size), args.rounds, args.steps)
         for order, rate in rates.items():
             print(f"({setting}){'':<5}{order:<12}{rate:>10.1f}{rate / rates['parallel']:>12.2f}x")
+
+
+def compile_table(args, ks: list[int]) -> None:
+    """K fused APT runs' steps/s with `FusedUpdate.compile_terms` (inductor) against the eager
+    fused step, interleaved; the compile's cost up front and the step at which it pays."""
+    print(
+        f"{'setting':<8}{'K':>3}{'eager':>9}{'compiled':>10}{'ratio':>8}{'compile s':>11}"
+        f"{'pays after':>12}"
+    )
+    for setting in args.settings:
+        hidden, batch_size = SETTINGS[setting]
+        batch = make_batch(batch_size).to(args.device)
+        for k in ks:
+            updates = {"eager": make_fused_update(hidden, k, device=args.device)}
+            compiled = make_fused_update(hidden, k, compile=True, device=args.device)
+            start = time.perf_counter()
+            for _ in range(2):  # the eager first step (it counts the draws), then the compile
+                compiled(batch)
+            compile_s = time.perf_counter() - start
+            updates["compiled"] = compiled
+            rates = interleaved_rates(updates, batch, args.rounds, args.steps)
+            eager, fast = rates["eager"], rates["compiled"]
+            saved = 1 / eager - 1 / fast  # seconds saved per step
+            pays = f"{compile_s / saved:>11.0f}" if saved > 0 else f"{'never':>11}"
+            print(
+                f"({setting}){'':<5}{k:>3}{eager:>9.1f}{fast:>10.1f}{fast / eager:>7.2f}x"
+                f"{compile_s:>11.1f} {pays}"
+            )
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import logging
 import math
 
 import pytest
@@ -16,7 +17,7 @@ from torchrl.objectives import SACLoss, SoftUpdate
 from aptrl_torchrl.models import make_actor
 from aptrl_torchrl.objectives import APTLoss
 from aptrl_torchrl.objectives import functional as F
-from aptrl_torchrl.run.fused_update import FusedUpdate, action_box
+from aptrl_torchrl.run.fused_update import CRITIC_KEYS, FusedUpdate, action_box
 
 TOL = 1e-5
 LOSS_KEYS = ("loss_actor", "loss_qvalue", "loss_alpha")
@@ -466,3 +467,68 @@ def test_a_subclass_of_the_losses_is_refused():
     loss.__class__ = MyAPTLoss
     with pytest.raises(TypeError, match="not a subclass"):
         FusedUpdate([loss], lr=3e-4, alpha_lr=3e-4)
+
+
+# -- the compiled terms (`FusedUpdate.compile_terms`) ------------------------------------
+def compiled_equals_eager(options: dict) -> None:
+    """The compiled terms on `APTLoss`'s own draws: its losses and gradients to 1e-5."""
+    loss = make_loss("apt", **options)
+    batch = random_batch(48, seed=3)
+    out, draws, grads = eager(loss, batch)
+    fused = FusedUpdate([loss], lr=3e-4, alpha_lr=3e-4)
+    assert fused.compile_terms()
+    stacked = {key: batch[key].unsqueeze(0) for key in CRITIC_KEYS}
+    terms = fused._compiled(stacked, [d.unsqueeze(0) for d in draws], fused._started())
+    for key in (k for k in out.keys() if k.startswith("loss_")):
+        torch.testing.assert_close(terms[key][0], out[key], atol=TOL, rtol=TOL, msg=key)
+    sum(v.sum() for k, v in terms.items() if k.startswith("loss_")).backward()
+    fused_g = fused_grads(fused, loss)
+    for name, grad in grads.items():
+        torch.testing.assert_close(fused_g[name], grad, atol=TOL, rtol=TOL, msg=name)
+
+
+@pytest.mark.compile  # one compile each: `pytest -m compile tests/test_fused_update.py`
+@pytest.mark.parametrize(
+    "options", OPTIONS, ids=lambda o: ",".join(f"{k}={v}" for k, v in o.items()) or "default"
+)
+def test_compiled_terms_equal_apt_loss(options):
+    compiled_equals_eager(options)
+
+
+class Messages(logging.Handler):
+    """Collects the messages of a logger."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.DEBUG)
+        self.messages: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.messages.append(record.getMessage())
+
+
+def test_compiled_steps_are_the_eager_steps_without_recompiling():
+    """The suite's one compile: two runs' `step`s, eager against compiled, give the same
+    losses and weights (the compiled terms take the eager order of draws); the graph is built
+    once, and torch's recompile log (which names any guard that failed) stays empty."""
+    batch = random_batch(24, seed=1)
+    stacked = {key: torch.stack([batch[key], batch[key].flip(0)]) for key in CRITIC_KEYS}
+    updates = [
+        FusedUpdate([make_loss("apt", seed=s) for s in (0, 20)], lr=3e-4, alpha_lr=3e-4)
+        for _ in range(2)
+    ]
+    assert updates[1].compile_terms()
+    dynamo_log, log = logging.getLogger("torch._dynamo"), Messages()
+    torch._logging.set_logs(recompiles=True)
+    dynamo_log.addHandler(log)
+    try:
+        for _ in range(5):
+            eager_out, compiled_out = (update.step(stacked) for update in updates)
+            for key in eager_out.keys():
+                torch.testing.assert_close(compiled_out[key], eager_out[key], atol=TOL, rtol=TOL)
+    finally:
+        dynamo_log.removeHandler(log)
+        torch._logging.set_logs()
+    assert not [m for m in log.messages if "Recompiling" in m], log.messages
+    assert updates[1]._draw_counts == {True: 4}  # bootstrap, a_pi, a_mu, the source's bootstrap
+    for a, b in zip(updates[0].parameters(), updates[1].parameters(), strict=True):
+        torch.testing.assert_close(a, b, atol=TOL, rtol=TOL)

@@ -60,7 +60,7 @@ def main(cfg: DictConfig) -> None:
 
     tracked = diagnostics(len(sources))
     runs = build_runs(cfg, label, build_apt, tracked=tracked, source_eval=True, launch=launch)
-    updaters, hooks = [make_updater(runs, cfg.fast)], []
+    updaters, hooks = [make_updater(runs, cfg.fast, cfg.compile)], []
     if cfg.baseline is not None:
         baseline = Path(hydra.utils.to_absolute_path(cfg.baseline))
         hooks = [RelativeTransferHook.reference(run, baseline, tau_options(cfg)) for run in runs]
@@ -68,7 +68,7 @@ def main(cfg: DictConfig) -> None:
         scratch = build_runs(
             cfg, "sac", lambda env: build_sac_loss(env, sac), siblings_of=runs, launch=launch
         )
-        updaters.append(make_updater(scratch, cfg.fast))
+        updaters.append(make_updater(scratch, cfg.fast, cfg.compile))
         hooks = [
             RelativeTransferHook.sibling(run, sibling, tau_options(cfg))
             for run, sibling in zip(runs, scratch, strict=True)

@@ -25,7 +25,7 @@ def train_from_source(cfg: DictConfig, algorithm: str) -> None:
         return build_source_sac_loss(env, source, sac)
 
     runs = build_runs(cfg, algorithm, build, launch=launch)
-    train(cfg, [make_updater(runs, cfg.fast)], launch=launch)
+    train(cfg, [make_updater(runs, cfg.fast, cfg.compile)], launch=launch)
 
 
 @hydra.main(config_path="config", config_name="finetune", version_base=None)

@@ -22,7 +22,7 @@ def main(cfg: DictConfig) -> None:
     torch.set_num_threads(cfg.threads)
     sac = sac_settings(cfg)
     runs = build_runs(cfg, "sac", lambda env: build_sac_loss(env, sac), launch=launch)
-    train(cfg, [make_updater(runs, cfg.fast)], launch=launch)
+    train(cfg, [make_updater(runs, cfg.fast, cfg.compile)], launch=launch)
 
 
 if __name__ == "__main__":

@@ -28,6 +28,9 @@ TanhNormal actors). Anything else raises instead of being ignored.
 from __future__ import annotations
 
 import operator
+import os
+import shutil
+import sys
 from collections.abc import Mapping, Sequence
 
 import torch
@@ -298,6 +301,7 @@ class FusedUpdate(nn.Module):
         self.optimizer = torch.optim.Adam(groups, fused=True)
         seeds = range(self.k) if seeds is None else seeds
         self.generators = [torch.Generator().manual_seed(int(s)) for s in seeds]
+        self._compiled = None  # `compile_terms`
 
     # -- construction ---------------------------------------------------------------------
     def _layers_of(self, name: str) -> list[list[tuple[Tensor, Tensor]]]:
@@ -451,10 +455,19 @@ class FusedUpdate(nn.Module):
         bootstrap of pi, a_pi, a_mu, bootstrap of mu, a_pi', a_mu') instead of the runs'
         generators, e.g. to compare with `APTLoss`.
         """
-        obs = batch["observation"]
         shape = tuple(batch["action"].shape[1:])
         noise = list(noise) if noise is not None else None
         draw = (lambda: noise.pop(0)) if noise is not None else (lambda: self._noise(shape))
+        return TensorDict(self._terms(batch, draw, self._started()), batch_size=[self.k])
+
+    def _started(self) -> bool:
+        """Whether the delayed source update has started (`APTLoss.source_update_start`)."""
+        return self.apt and self.num_updates >= self.source_update_start
+
+    def _terms(self, batch, draw, started: bool) -> dict[str, Tensor]:
+        """`forward`'s terms as a dict, the draws taken from `draw()`; `started` is passed in
+        (not read from the update count) so that a compiled graph never depends on it."""
+        obs = batch["observation"]
         alpha = clamped_temperature(self.log_alpha, self.min_log_alpha, self.max_log_alpha)
         alpha = alpha.unsqueeze(-1)  # [K, 1]
 
@@ -475,9 +488,55 @@ class FusedUpdate(nn.Module):
             self.log_alpha.unsqueeze(-1), log_pi, self.target_entropy
         ).mean(-1)
         if self.apt:
-            out.update(self._transfer(batch, alpha, q, sample, draw))
+            out.update(self._transfer(batch, alpha, q, sample, draw, started))
         out.update(alpha=alpha.squeeze(-1), entropy=-log_pi.detach().mean(-1))
-        return TensorDict(out, batch_size=[self.k])
+        return out
+
+    def _terms_of_noise(self, batch: dict, noise: list[Tensor], started: bool) -> dict:
+        """`_terms` with every draw given: the function that `compile_terms` compiles."""
+        noise = list(noise)
+        return self._terms(batch, lambda: noise.pop(0), started)
+
+    # -- the compiled step (`compile=true`) -----------------------------------------------
+    def compile_terms(self) -> bool:
+        """Compile the loss terms (their forward and, through AOTAutograd, their backward)
+        with inductor; False, with one line on stderr, where no C++ compiler is found.
+
+        The draws come from the runs' generators outside the graph, in the eager order: the
+        first step of each kind (before and after a delayed source update starts) runs
+        eagerly and counts them, so the compiled steps draw exactly what the eager ones
+        would. The graph is built for one batch shape (`dynamic=False`); Adam, clipping and
+        the Polyak updates stay eager (fused and foreach kernels already)."""
+        if not any(shutil.which(cc) for cc in (os.environ.get("CXX", "g++"), "g++", "c++")):
+            print(
+                "compile=true: no C++ compiler found; the eager fused update runs.", file=sys.stderr
+            )
+            return False
+        self._compiled = torch.compile(self._terms_of_noise, dynamic=False, fullgraph=True)
+        self._draw_counts: dict[bool, int] = {}
+        return True
+
+    def _step_terms(self, batch, noise: Sequence[Tensor] | None) -> TensorDict:
+        """One stage's terms: compiled where `compile_terms` ran and no noise is given."""
+        if self._compiled is None or noise is not None:
+            return self(batch, noise)
+        started = self._started()
+        shape = tuple(batch["action"].shape[1:])
+        count = self._draw_counts.get(started)
+        if count is None:  # the first step of its kind: eager, counting the draws
+            counted: list[Tensor] = []
+
+            def draw() -> Tensor:
+                counted.append(self._noise(shape))
+                return counted[-1]
+
+            terms = self._terms(batch, draw, started)
+            self._draw_counts[started] = len(counted)
+        else:
+            tensors = {key: batch[key] for key in CRITIC_KEYS}
+            noise = [self._noise(shape) for _ in range(count)]
+            terms = self._compiled(tensors, noise, started)
+        return TensorDict(terms, batch_size=[self.k])
 
     def _all_actors(self, obs: Tensor) -> Tensor:
         """pi_phi's and the sources' outputs [(1 + S)K, B, 2A] (the sources run by run): one
@@ -549,7 +608,7 @@ class FusedUpdate(nn.Module):
         q = self._twin(x, self.source_critic, detached).min(1).values  # [K*S, B]
         return q.unflatten(0, (self.k, self.s)).transpose(0, 1)
 
-    def _transfer(self, batch, alpha, q, sample, draw) -> dict[str, Tensor]:
+    def _transfer(self, batch, alpha, q, sample, draw, started) -> dict[str, Tensor]:
         """APT-RL's terms [K] (`composition.transfer_terms`, as `APTLoss`), the sources' own
         critic loss first, in `APTLoss`'s order of random draws."""
         k, obs = self.k, batch["observation"]
@@ -593,7 +652,6 @@ class FusedUpdate(nn.Module):
         def target_values(a_pi: Tensor, a_mu: Tensor) -> tuple[Tensor, Tensor]:
             return q_at(a_pi, a_mu, self.target_critic)
 
-        started = self.num_updates >= self.source_update_start
         terms = transfer_terms(
             self.transfer,
             SourceUpdate(self.sync_source, self.own_source_critic, started),
@@ -662,7 +720,7 @@ class FusedUpdate(nn.Module):
         noises = list(noise) if len(stages) > 1 and noise is not None else [noise] * len(stages)
         terms: dict[str, Tensor] = {}
         for stage, stage_noise in zip(stages, noises, strict=True):
-            out = self(batch, stage_noise)
+            out = self._step_terms(batch, stage_noise)
             keys = stage_keys(out.keys(), stage)
             if not keys:
                 continue

@@ -13,6 +13,7 @@ run trained next to others is the run trained alone.
 
 from __future__ import annotations
 
+import sys
 import warnings
 from collections.abc import Callable, Sequence
 from typing import Protocol
@@ -389,6 +390,16 @@ def stack_minibatches(samples: Sequence[Sequence[Tensor]]) -> dict:
     }
 
 
+_SAID: set[str] = set()
+
+
+def _say_once(line: str) -> None:
+    """Print `line` on stderr, once per process."""
+    if line not in _SAID:
+        _SAID.add(line)
+        print(line, file=sys.stderr)
+
+
 class FusedUpdater(_OffPolicy):
     """The runs' losses as one `FusedUpdate`; the runs act with its actor ensemble in one call.
 
@@ -396,7 +407,7 @@ class FusedUpdater(_OffPolicy):
     end): between two evaluations the ensemble holds the weights.
     """
 
-    def __init__(self, runs: Sequence[Run]) -> None:
+    def __init__(self, runs: Sequence[Run], compile: bool = False) -> None:
         super().__init__(runs)
         optim = runs[0].settings.optim
         self.fused = FusedUpdate(
@@ -410,6 +421,9 @@ class FusedUpdater(_OffPolicy):
         ).to(runs[0].device)
         self.samplers = [MinibatchSampler(run) for run in self.runs]
         self.device = runs[0].device
+        self.compiled = compile and self.fused.compile_terms()
+        if not compile:
+            _say_once("compile=false: the eager fused update runs.")
 
     @torch.no_grad()
     def act(self, tensordict: TensorDictBase) -> TensorDictBase:
@@ -475,6 +489,11 @@ class FusedUpdater(_OffPolicy):
             sampler._leaves = None  # the restored storage holds new tensors
 
 
-def make_updater(runs: Sequence[Run], fast: bool = True) -> EagerUpdater | FusedUpdater:
-    """The fused updater (`fast`) or the eager reference for a group of SAC / APT-RL runs."""
-    return FusedUpdater(runs) if fast else EagerUpdater(runs)
+def make_updater(
+    runs: Sequence[Run], fast: bool = True, compile: bool = False
+) -> EagerUpdater | FusedUpdater:
+    """The fused updater (`fast`; `compile`: its loss terms compiled, `FusedUpdate.compile_terms`)
+    or the eager reference for a group of SAC / APT-RL runs."""
+    if compile and not fast:
+        raise ValueError("compile=true compiles the fused update: it needs fast=true.")
+    return FusedUpdater(runs, compile) if fast else EagerUpdater(runs)

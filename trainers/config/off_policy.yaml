@@ -8,6 +8,8 @@ seed: 0                   # the run's seed (networks, buffer sampling, env reset
 seeds: null             # e.g. [0,1,2,3]: K runs in one process, one fused update
 fast: true              # the fused ensemble update (same loss functions as the torchrl
                         # losses); false: each run's torchrl loss, eagerly (reference)
+compile: false          # true: the fused update's loss terms compiled by torch.compile
+                        # (inductor; benchmarks/README.md); needs fast=true and a C++ compiler
 device: cpu             # cpu | cuda | auto (cuda when available): networks, losses, buffers
 threads: 1              # torch intra-op threads
 progress_bar: true        # tqdm bar over frames
