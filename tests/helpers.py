@@ -42,14 +42,14 @@ def random_batch(batch: int = 32, seed: int = 0) -> TensorDict:
     )
 
 
-def untrained_halfcheetah_checkpoint(path, hidden=(32, 32), seed: int = 7, **extra):
-    """A checkpoint of a fresh SAC agent on the HalfCheetah source: (path, env, actor, loss)."""
+def untrained_checkpoint(path, task: str, hidden=(32, 32), seed: int = 7, **extra):
+    """A checkpoint of a fresh SAC agent on `task`: (path, env, actor, loss)."""
     from torchrl.objectives import SACLoss
 
     from aptrl_torchrl import make_env, save_checkpoint
     from aptrl_torchrl.run import make_actor_critic
 
-    env = make_env("halfcheetah/damping/source")
+    env = make_env(task)
     torch.manual_seed(seed)
     actor, critic = make_actor_critic(env, list(hidden))
     loss = SACLoss(actor, critic, action_spec=env.action_spec)
@@ -58,8 +58,43 @@ def untrained_halfcheetah_checkpoint(path, hidden=(32, 32), seed: int = 7, **ext
         actor=actor,
         qvalue_params=loss.qvalue_network_params,
         env=env,
-        task="halfcheetah/damping/source",
+        task=task,
         hidden=list(hidden),
         **extra,
     )
     return path, env, actor, loss
+
+
+def untrained_halfcheetah_checkpoint(path, hidden=(32, 32), seed: int = 7, **extra):
+    """`untrained_checkpoint` on the HalfCheetah source."""
+    return untrained_checkpoint(path, "halfcheetah/damping/source", hidden, seed, **extra)
+
+
+def launch_in_process(script: str, run_dir, overrides=()):
+    """`python trainers/<script>.py <overrides> hydra.run.dir=<run_dir>` in this process, as
+    Hydra runs it (its config set, the run folder made); returns what `main` returned, or
+    the `SystemExit` that it raised (a bad config's `error: ...` line)."""
+    import importlib.util
+    from pathlib import Path
+
+    from hydra import compose, initialize_config_dir
+    from hydra.core.hydra_config import HydraConfig
+    from omegaconf import open_dict
+
+    trainers = Path(__file__).resolve().parents[1] / "trainers"
+    spec = importlib.util.spec_from_file_location(f"trainers_{script}", trainers / f"{script}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    overrides = [*overrides, f"hydra.run.dir={run_dir}"]
+    with initialize_config_dir(str(trainers / "config"), version_base=None):
+        cfg = compose(script, overrides, return_hydra_config=True)
+    with open_dict(cfg):
+        cfg.hydra.runtime.output_dir = str(Path(run_dir).resolve())
+    HydraConfig.instance().set_config(cfg)
+    Path(run_dir).mkdir(parents=True, exist_ok=True)
+    with open_dict(cfg):
+        del cfg["hydra"]
+    try:
+        return module.main.__wrapped__(cfg)
+    except SystemExit as exit_:
+        return exit_

@@ -104,7 +104,9 @@ def test_beta_against_known_critic(mode_actions, form, reduction):
     cross_entropy = out["cross_entropy"]
     if reduction == "batch":
         torch.testing.assert_close(out["loss_transfer"], beta[0] * cross_entropy)
-    assert beta.std() > 0 or reduction == "batch"
+    else:  # each sample weighted by its own beta: not the product of the two means
+        gap = (out["loss_transfer"] - out["beta"] * cross_entropy).abs()
+        assert gap > 1e-3 * out["loss_transfer"].abs(), gap
 
 
 def set_linear_critic(params, w: torch.Tensor, offsets) -> None:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import csv
+import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -109,7 +111,14 @@ def test_repaint_script_trains_with_both_transfer_terms(source, tmp_path):
     assert int(rows[-1]["updates"]) == 2 * 2 * 256 // 64
     scalars = tmp_path / "logs" / "scalars"
     for name in ("loss_objective", "loss_kickstart", "loss_instance", "loss_critic"):
-        assert (scalars / f"{name}.csv").is_file(), name
+        lines = (scalars / f"{name}.csv").read_text().split()
+        values = [float(line.split(",")[-1]) for line in lines]
+        # logged every iteration, finite; the two transfer terms (kickstarting on the target
+        # policy's frames, instance filtering on the source policy's, all kept at zeta=-1e9)
+        # are not zero, so both reach the loss
+        assert len(values) == len(rows) - 1, (name, len(values))
+        assert all(math.isfinite(v) for v in values), name
+        assert name in ("loss_objective", "loss_critic") or all(v != 0 for v in values), name
     kickstart = (scalars / "kickstart_coef.csv").read_text().split()
     assert float(kickstart[-1].split(",")[-1]) == pytest.approx(0.9)  # decayed once
 
@@ -170,21 +179,24 @@ def test_evaluate_script_prints_the_runs_eval_returns(source, tmp_path):
     assert missing.returncode != 0 and "error: No checkpoint at" in missing.stderr
 
 
-def rendering_available() -> str | None:
-    """None where MuJoCo renders offscreen here, else why not (the message users get)."""
+def missing_gl_library() -> str | None:
+    """Why MuJoCo cannot render offscreen here: the GL library of the chosen backend is not
+    installed (the message users get); None where it is. Only that skips the video test: any
+    other failure of the video path is the code's, and fails it."""
+    import ctypes.util
+
     from aptrl_torchrl.run.video import GL_HELP, use_default_gl
 
     use_default_gl()
-    try:
-        make_env(TASK, render=(32, 24)).reset()
-    except Exception as error:
-        return f"{GL_HELP} ({type(error).__name__}: {error})"
+    library = {"egl": "EGL", "osmesa": "OSMesa"}.get(os.environ["MUJOCO_GL"])
+    if library and ctypes.util.find_library(library) is None:
+        return f"{GL_HELP} (no lib{library} on this machine)"
     return None
 
 
 def test_evaluate_records_episode_zero_as_an_mp4(source, tmp_path):
     """`video=true`: one MP4 frame per step of episode 0 (and the reset), in real time."""
-    reason = rendering_available()
+    reason = missing_gl_library()
     if reason:
         pytest.skip(reason)
     imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")

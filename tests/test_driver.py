@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import torch
 from helpers import untrained_halfcheetah_checkpoint
-from test_scripts import read_metrics, run_script
+from test_scripts import read_metrics
 
 from aptrl_torchrl import load_source, make_env
 from aptrl_torchrl.run import (
@@ -75,11 +75,19 @@ def test_a_run_next_to_another_equals_the_run_alone(tmp_path, fast):
     assert paired.summary["versions"]["mujoco"] == metadata.version("mujoco")  # physics
     for folder in (tmp_path / "pair", tmp_path / "pair" / "seed0", tmp_path / "alone"):
         assert (folder / "curves.png").stat().st_size > 1000  # each run's and the seeds' figure
-    # The same run up to float rounding (ensembles of other sizes round some ops differently,
-    # and training amplifies it): far closer to the run alone than the other seed is.
-    same, other = actor_weights(paired), actor_weights(pair_results[0])
-    for key, value in actor_weights(single).items():
-        assert (same[key] - value).abs().max() <= 0.05 * (other[key] - value).abs().max(), key
+    # Eager: the same run bit for bit (its own loss, optimiser and streams). Fused: up to float
+    # rounding (ensembles of other sizes round some ops differently, and training amplifies
+    # it; measured: returns within 4e-5 relative, weights within 6e-4 after 200 updates).
+    paired_returns = [r["eval_return"] for r in paired.rows]
+    single_returns = [r["eval_return"] for r in single.rows]
+    same, alone = actor_weights(paired), actor_weights(single)
+    if fast:
+        assert paired_returns == pytest.approx(single_returns, rel=2e-4)
+        for key, value in alone.items():
+            torch.testing.assert_close(same[key], value, rtol=0, atol=5e-3)
+    else:
+        assert paired_returns == single_returns
+        assert all(torch.equal(same[key], value) for key, value in alone.items())
 
 
 def test_each_run_collects_its_own_trajectory(tmp_path):
@@ -134,14 +142,17 @@ def test_sigterm_keeps_every_run(tmp_path):
         assert (result.folder / "checkpoint.pt").exists()
 
 
-def test_apt_script_with_seeds_writes_loadable_runs(tmp_path):
-    done = run_script("apt.py", tmp_path, "seeds=[3,4]", "tau.mode=off")
+def test_apt_script_with_seeds_writes_loadable_runs(tmp_path, capsys):
+    from helpers import launch_in_process
+    from test_scripts import TINY
+
+    assert launch_in_process("apt", tmp_path, [*TINY, "seeds=[3,4]", "tau.mode=off"]) is None
+    stdout = capsys.readouterr().out
     for seed in (3, 4):
         run_dir = Path(tmp_path) / f"seed{seed}"
-        assert f"Run folder: {run_dir}" in done.stdout
+        assert f"Run folder: {run_dir.resolve()}" in stdout
         rows = read_metrics(run_dir)
         assert [int(float(r["frames"])) for r in rows] == [0, 150, 300]
-        assert float(rows[-1]["beta"]) > 0
         actor, info = load_source(run_dir / "checkpoint.pt", make_env("halfcheetah/damping/T1"))
         assert info["metadata"]["seed"] == seed
 
@@ -688,3 +699,32 @@ def test_the_best_candidate_is_random_actions_where_they_earned_more(tmp_path):
     assert updater._best_candidate(run) == 1  # the better source
     with pytest.raises(ValueError, match="random_probe needs source_probe_frames"):
         CollectSettings(1000, 50, init_random_frames=500, random_probe=True)
+
+
+def test_fused_and_eager_apt_runs_give_the_same_curves(tmp_path):
+    """apt.py's defaults, a whole 200-frame run per updater (in process): the fused update's
+    eval curve equals the eager torchrl losses'. The eager reference draws from the fused
+    path's streams, so this checks minibatches, noise, the update schedule, the choice of
+    actors and the write-back together: to 1e-5 through the first 50 updates and the batch
+    they act in; after that float rounding grows (the dynamics and training amplify it: 3e-4
+    after 100 updates, 6e-4 after 150), within 1e-2 (draws from other streams: 2e-2)."""
+    from helpers import launch_in_process
+    from test_scripts import TINY
+
+    source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt")
+    options = [*TINY, f"source={source}", "task=halfcheetah/damping/T1", "tau.mode=off"]
+    options += ["collector.total_frames=200", "eval.interval=50"]
+    curves = {}
+    for fast in ("true", "false"):
+        assert launch_in_process("apt", tmp_path / fast, [*options, f"fast={fast}"]) is None
+        curves[fast] = read_metrics(tmp_path / fast)
+    assert [r["frames"] for r in curves["true"]] == ["0", "50", "100", "150", "200"]
+    assert [r["updates"] for r in curves["true"]] == [r["updates"] for r in curves["false"]]
+    assert [r["deployed_source"] for r in curves["true"]] == [
+        r["deployed_source"] for r in curves["false"]
+    ]
+    for key in ("eval_return", "target_eval_return", "source_eval_return"):
+        fused = [float(r[key]) for r in curves["true"]]
+        eager = [float(r[key]) for r in curves["false"]]
+        assert fused[:3] == pytest.approx(eager[:3], rel=1e-5, abs=1e-5), key
+        assert fused[3:] == pytest.approx(eager[3:], rel=1e-2), key

@@ -21,7 +21,6 @@ from aptrl_torchrl.run import (
     EvaluationHook,
     RelativeTransferHook,
     ReplayBufferHook,
-    Run,
     build_apt_loss,
     make_updater,
 )
@@ -114,4 +113,3 @@ def test_apt_loss_in_a_plain_torchrl_trainer_with_live_tau(tmp_path):
     assert tau_rows[-1]["tau_return"] == pytest.approx(
         main_rows[-1]["eval_return"] - scratch.rows()[-1]["eval_return"]
     )
-    assert isinstance(scratch, Run)

@@ -3,6 +3,7 @@ with nothing left behind, one folder and one W&B run per run."""
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import os
@@ -166,11 +167,23 @@ def test_a_nan_loss_fails_the_run_and_keeps_the_last_good_checkpoint(tmp_path):
     ],
 )
 def test_bad_config_is_one_line_and_leaves_no_folder(tmp_path, override, message):
+    """In process, as Hydra runs the script: one `error: ` line, the run folder removed."""
+    from helpers import launch_in_process
+
     folder = tmp_path / "runs" / "bad"
-    done = run_script("apt.py", folder, override, check=False)
-    assert done.returncode != 0
+    exit_ = launch_in_process("apt", folder, [*TINY, override])
+    assert isinstance(exit_, SystemExit), exit_
+    text = str(exit_.code)
+    assert text.startswith("error: ") and message in text and "\n" not in text, text
+    assert not folder.exists()
+
+
+def test_a_bad_config_launched_exits_with_its_line_and_no_traceback(tmp_path):
+    folder = tmp_path / "runs" / "bad"
+    done = run_script("apt.py", folder, "loss.advantage=bogus", check=False)
+    assert done.returncode == 1
     last = done.stderr.strip().splitlines()[-1]
-    assert last.startswith("error: ") and message in last, done.stderr[-2000:]
+    assert last.startswith("error: ") and "advantage must be one of" in last, done.stderr[-2000:]
     assert "Traceback" not in done.stderr
     assert not folder.exists()
 
@@ -198,51 +211,72 @@ def metrics_rows(folder: Path) -> list[dict[str, str]]:
     return read_metrics(folder) if (folder / "metrics.csv").exists() else []
 
 
-@pytest.mark.parametrize("fast", [False, True])
-def test_a_killed_run_resumes_to_the_same_curve(tmp_path, fast):
-    """SIGKILL after a few evaluations, then `resume=<folder>`: the eval curve equals the
-    uninterrupted run's (bit for bit eager; within float rounding fused), with no row lost or
-    repeated."""
-    options = [*TINY, "collector.total_frames=500", "eval.interval=100"]
-    options += [f"fast={str(fast).lower()}", "seeds=[0,1]"]  # two runs in one driver
-    script = [sys.executable, str(ROOT / "trainers" / "sac.py"), *options]
+def timeless(rows: list[dict[str, str]]) -> list[dict[str, str]]:
+    """The rows without wall-clock columns (the only ones a resume may change)."""
+    return [
+        {k: v for k, v in row.items() if not k.endswith("_s") and "time" not in k} for row in rows
+    ]
+
+
+def test_a_killed_apt_run_resumes_to_the_same_files(tmp_path):
+    """APT-RL, two seeds, tau live (two scratch SAC siblings), SIGKILL between evaluations,
+    then `resume=<folder>`: every metrics.csv and tau.csv equals the uninterrupted run's, every
+    column (the source actor, its critic and temperature, the choice's evidence and the
+    siblings all come back from resume.pt), with no row lost or repeated."""
+    from helpers import launch_in_process, untrained_halfcheetah_checkpoint
+
+    source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt")
+    options = [
+        *TINY,
+        "collector.total_frames=500",
+        "eval.interval=100",
+        "seeds=[0,1]",
+        "task=halfcheetah/damping/T1",
+        f"source={source}",
+    ]
+    script = [sys.executable, str(ROOT / "trainers" / "apt.py"), *options]
     straight, killed = tmp_path / "straight", tmp_path / "killed"
-    subprocess.run(
-        [*script, f"hydra.run.dir={straight}"], cwd=ROOT, check=True, capture_output=True
-    )
-    process = subprocess.Popen(
-        [*script, f"hydra.run.dir={killed}"],
-        cwd=ROOT,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
+    process, uninterrupted = (  # side by side, one core each
+        subprocess.Popen(
+            [*script, f"hydra.run.dir={folder}"],
+            cwd=ROOT,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        for folder in (killed, straight)
     )
     deadline = time.monotonic() + 240
     while len(metrics_rows(killed / "seed1")) < 3 and time.monotonic() < deadline:
         time.sleep(0.05)
     process.kill()  # SIGKILL: no handler, no final write
     process.communicate(timeout=60)
+    assert uninterrupted.wait(timeout=300) == 0
     assert len(metrics_rows(killed / "seed1")) < 6  # it really stopped early (6 rows at the end)
     killed_summary = summary_of(killed / "seed1")
     assert killed_summary["status"] == "running"  # what it wrote last ...
     assert run_status(killed_summary) == "dead"  # ... and what its marker tells
-    refused = subprocess.run(  # a resumed run continues as launched: other settings refused
-        [*script[:2], f"resume={killed}", "optim.lr=0.5"], cwd=ROOT, capture_output=True, text=True
+    # a resumed run continues as launched: other settings refused
+    refused = launch_in_process("apt", tmp_path / "refused", [f"resume={killed}", "optim.lr=0.5"])
+    assert isinstance(refused, SystemExit) and "optim.lr=0.5 differs from the saved" in str(
+        refused.code
     )
-    assert refused.returncode != 0 and "optim.lr=0.5 differs from the saved" in refused.stderr
     done = subprocess.run(
         [*script[:2], f"resume={killed}"], cwd=ROOT, capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0, done.stderr[-3000:]
+    files = [f"seed{s}/{name}" for s in (0, 1) for name in ("metrics.csv", "tau.csv")]
+    files += [f"seed{s}/scratch/metrics.csv" for s in (0, 1)]  # the tau siblings
+    for name in files:
+        expected, got = read_csv(straight / name), read_csv(killed / name)
+        assert [float(r["frames"]) for r in expected] == [0, 100, 200, 300, 400, 500], name
+        assert timeless(got) == timeless(expected), name
     for seed in (0, 1):
-        a, b = read_metrics(straight / f"seed{seed}"), read_metrics(killed / f"seed{seed}")
-        assert [r["frames"] for r in b] == [r["frames"] for r in a]  # no lost or repeated rows
-        returns_a = [float(r["eval_return"]) for r in a]
-        returns_b = [float(r["eval_return"]) for r in b]
-        if fast:
-            assert returns_b == pytest.approx(returns_a, rel=1e-3, abs=1e-3)
-        else:
-            assert returns_b == returns_a
         assert summary_of(killed / f"seed{seed}")["status"] == "completed"
+
+
+def read_csv(path: Path) -> list[dict[str, str]]:
+    with path.open() as f:
+        return list(csv.DictReader(f))
 
 
 def test_logger_choice(tmp_path):

@@ -109,21 +109,21 @@ def test_overrides_merge_by_key():
         merge_overrides(["novalue"])
 
 
-def test_only_and_only_tasks_choose_the_cells(tmp_path):
+def test_only_and_only_tasks_choose_the_cells(tmp_path, capsys):
+    """A dry run (in process) lists only the chosen cells; an unknown task is refused."""
+    from helpers import launch_in_process
+
     options = [f"results_root={tmp_path}", "dry_run=true", "experiment=halfcheetah_slice1"]
-    cmd = [sys.executable, "trainers/sweep.py", *options, "only=[apt_authors,sac]"]
-    done = subprocess.run(
-        [*cmd, "only_tasks=[halfcheetah/reward/T1]"], cwd=ROOT, capture_output=True, text=True
+    options.append("only=[apt_authors,sac]")
+    assert (
+        launch_in_process("sweep", tmp_path, [*options, "only_tasks=[halfcheetah/reward/T1]"])
+        is None
     )
-    assert done.returncode == 0, done.stderr
-    jobs = [
-        line.split(" seeds=")[0].strip() for line in done.stdout.splitlines() if "seeds=" in line
-    ]
+    stdout = capsys.readouterr().out
+    jobs = [line.split(" seeds=")[0].strip() for line in stdout.splitlines() if "seeds=" in line]
     assert jobs == ["halfcheetah/reward/T1 sac", "halfcheetah/reward/T1 apt_authors"]
-    bad = subprocess.run(
-        [*cmd, "only_tasks=[halfcheetah/reward/T9]"], cwd=ROOT, capture_output=True, text=True
-    )
-    assert bad.returncode != 0 and "only_tasks names unknown tasks" in bad.stderr
+    bad = launch_in_process("sweep", tmp_path, [*options, "only_tasks=[halfcheetah/reward/T9]"])
+    assert isinstance(bad, SystemExit) and "only_tasks names unknown tasks" in str(bad.code)
 
 
 def sweep(tmp_path: Path, name: str, *options: str) -> subprocess.CompletedProcess:

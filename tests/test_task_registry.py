@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import untrained_checkpoint
 from test_scripts import read_metrics, run_script
 
 from aptrl_torchrl import list_tasks, make_env, tasks
@@ -93,8 +94,9 @@ walker/mass/T1:
 """
 
 
-def test_a_yaml_family_from_a_user_folder_trains_with_sac_and_apt(tmp_path):
-    """A family on a robot the paper never used, declared in <folder>/tasks/<name>.yaml."""
+def test_a_yaml_family_from_a_user_folder_trains_with_apt(tmp_path):
+    """A family on a robot the paper never used, declared in <folder>/tasks/<name>.yaml (its
+    source untrained: the script's SAC training is `test_scripts.py`'s)."""
     folder = tmp_path / "my_configs"
     (folder / "tasks").mkdir(parents=True)
     (folder / "tasks" / "walker_mass.yaml").write_text(FAMILY)
@@ -104,11 +106,8 @@ def test_a_yaml_family_from_a_user_folder_trains_with_sac_and_apt(tmp_path):
     ]
     assert "walker/mass/T1" in list_tasks()
     family = [f"hydra.searchpath=[file://{folder}]", "tasks=walker_mass"]
-    source = tmp_path / "source"
-    run_script("sac.py", source, *family, "task=walker/mass/source")
+    source, *_ = untrained_checkpoint(tmp_path / "source.pt", "walker/mass/source")
     target = tmp_path / "target"
-    done = run_script(
-        "apt.py", target, *family, "task=walker/mass/T1", f"source={source}/checkpoint.pt"
-    )
+    done = run_script("apt.py", target, *family, "task=walker/mass/T1", f"source={source}")
     assert "tau_return" in done.stdout
     assert int(float(read_metrics(target)[-1]["frames"])) == 300

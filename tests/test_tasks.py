@@ -1,8 +1,7 @@
-"""The 20 named tasks and the transforms behind them (paper table `table:exp`)."""
+"""The 20 named tasks and the transforms behind them (the table's values themselves:
+`test_paper_table.py`)."""
 
 from __future__ import annotations
-
-import math
 
 import mujoco
 import numpy as np
@@ -12,15 +11,7 @@ from torchrl.envs import Compose, DoubleToFloat, EnvCreator, GymEnv, SerialEnv, 
 from torchrl.envs.utils import check_env_specs
 
 from aptrl_torchrl import list_tasks, make_env
-from aptrl_torchrl.tasks import (
-    ANT_LEGS,
-    HALFCHEETAH_DAMPING,
-    HALFCHEETAH_FORWARD_WEIGHT,
-    HALFCHEETAH_JOINTS,
-    HUMANOID_ROWS,
-    LEVELS,
-    get_task,
-)
+from aptrl_torchrl.tasks import LEVELS
 from aptrl_torchrl.transforms import BodyGeometry, GeomEdit, JointDamping, RewardWeights
 
 FAMILIES = ("halfcheetah/damping", "halfcheetah/reward", "ant/legs", "humanoid/body")
@@ -46,55 +37,6 @@ def capsule_length(model, name: str) -> float:
 
 def test_exactly_the_twenty_names():
     assert list_tasks() == [f"{f}/{level}" for f in FAMILIES for level in LEVELS]
-
-
-def measured_values(task: str, model) -> dict[str, float]:
-    """Each table value of `task`, read back from the compiled model."""
-    if task.startswith("halfcheetah/damping"):
-        jid = {
-            n: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in HALFCHEETAH_JOINTS
-        }
-        return {
-            f"{n} damping": float(model.dof_damping[model.jnt_dofadr[j]]) for n, j in jid.items()
-        }
-    if task.startswith("ant"):
-        values = {}
-        for leg, (upper, lower) in ANT_LEGS.items():  # diagonal legs: per-axis = length / sqrt 2
-            values[f"{leg} upper length"] = capsule_length(model, upper) / math.sqrt(2)
-            values[f"{leg} lower length"] = capsule_length(model, lower) / math.sqrt(2)
-        return values
-    values = {}
-    for row, name, what, source in HUMANOID_ROWS:
-        if what == "length":  # scaled by value / source; the arms' true source length is 0.2771
-            true_source = 0.16 * math.sqrt(3) if "arm" in row else source
-            values[row] = capsule_length(model, name) * source / true_source
-        else:
-            values[row] = float(model.geom_size[geom(model, name), 0])
-    return values
-
-
-@pytest.mark.parametrize("task", [t for t in list_tasks() if "reward" not in t])
-def test_compiled_model_carries_every_table_value(task):
-    env, model = built(task)
-    expected = get_task(task).values
-    measured = measured_values(task, model)
-    assert measured.keys() == expected.keys()
-    for key, value in expected.items():
-        assert measured[key] == pytest.approx(value, abs=1e-6), key
-
-
-@pytest.mark.parametrize("level", LEVELS)
-def test_reward_task_weights_the_forward_term(level):
-    env = make_env(f"halfcheetah/reward/{level}", seed=0)
-    rollout = env.rollout(100, break_when_any_done=False)
-    nxt = rollout["next"]
-    weight = HALFCHEETAH_FORWARD_WEIGHT[level]
-    torch.testing.assert_close(
-        nxt["reward"].squeeze(-1),
-        weight * nxt["reward_forward"] + nxt["reward_ctrl"],
-        rtol=0,
-        atol=1e-5,
-    )
 
 
 def test_reward_source_is_the_envs_own_reward():
@@ -183,7 +125,8 @@ def test_edits_reach_the_workers_of_a_batched_env():
     damped.reset()
     for worker in damped._envs:
         np.testing.assert_allclose(
-            mujoco_env(worker).model.dof_damping[3:], HALFCHEETAH_DAMPING["T4"]
+            mujoco_env(worker).model.dof_damping[3:],
+            (18, 15, 12, 18, 15, 12),  # table:exp
         )
 
 
@@ -257,12 +200,11 @@ def test_vectorize_refuses_envs_of_different_tasks_and_custom_envs():
 
 def test_a_vector_task_env_edits_every_sub_env():
     env = make_env("halfcheetah/damping/T4", num_envs=3, seed=5)
-    expected = HALFCHEETAH_DAMPING["T4"]
+    expected = (18, 15, 12, 18, 15, 12)  # table:exp
     for sub_env in env.base_env._env.envs:
         model = sub_env.unwrapped.model
-        damping = [
-            model.dof_damping[model.jnt_dofadr[model.joint(j).id]] for j in HALFCHEETAH_JOINTS
-        ]
+        joints = ("bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot")
+        damping = [model.dof_damping[model.jnt_dofadr[model.joint(j).id]] for j in joints]
         assert damping == list(expected)
     check_env_specs(env)
     with pytest.raises(ValueError, match="render= needs a single env"):

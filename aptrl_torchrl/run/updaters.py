@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import sys
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Protocol
 
 import torch
@@ -121,6 +122,20 @@ def random_actions(runs: Sequence[Run], spec) -> Tensor:
     low, high = spec.space.low, spec.space.high
     draws = [torch.rand(spec.shape, generator=run.generator) for run in runs]
     return low + (high - low) * torch.stack(draws)
+
+
+@contextmanager
+def drawing_from(generator: torch.Generator) -> Iterator[None]:
+    """Torch's global RNG (what torchrl's distributions sample with) drawing from `generator`'s
+    stream, which then continues where the draws left it: the eager reference draws what the
+    fused path draws from its generators."""
+    outer = torch.get_rng_state()
+    torch.set_rng_state(generator.get_state())
+    try:
+        yield
+    finally:
+        generator.set_state(torch.get_rng_state())
+        torch.set_rng_state(outer)
 
 
 def random_normal(runs: Sequence[Run], shape: torch.Size) -> Tensor:
@@ -296,10 +311,18 @@ class _OffPolicy:
 
 
 class EagerUpdater(_OffPolicy):
-    """Each run's torchrl loss (`SACLoss`, `APTLoss`) with its own Adam and `SoftUpdate`."""
+    """Each run's torchrl loss (`SACLoss`, `APTLoss`) with its own Adam and `SoftUpdate`.
+
+    The reference of `FusedUpdater`: the same run, computed eagerly. It draws from the fused
+    path's streams: exploration noise from the run's acting generator, minibatch indices
+    from a `MinibatchSampler`, the losses' samples from the run's noise stream, in the same
+    order, so the two give one run up to float rounding (`tests/test_driver.py`).
+    """
 
     def __init__(self, runs: Sequence[Run]) -> None:
         super().__init__(runs)
+        self.samplers = [MinibatchSampler(run) for run in self.runs]
+        self.noise = [torch.Generator().manual_seed(stream_seed(r.seed, "noise")) for r in runs]
         self.optimizers, self.target_updates = [], []
         for run in self.runs:
             optim = run.settings.optim
@@ -321,7 +344,7 @@ class EagerUpdater(_OffPolicy):
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td, source in zip(self.runs, tensordict.unbind(0), sources, strict=True):
                 actor = run.loss.source_actors[run.acting_index] if source else run.actor
-                with run.rng.active():
+                with drawing_from(run.generator):  # the fused path's `random_normal`
                     actions.append(actor(td.to(run.device))["action"].cpu())
         tensordict["action"] = torch.stack(actions)
         return tensordict
@@ -332,16 +355,22 @@ class EagerUpdater(_OffPolicy):
         out = []
         gaps = self.source_rate_gaps()
         gaps = gaps if gaps.ndim == 1 else gaps.T  # [K] or [K, S]
-        for run, optimizer, target, gap in zip(
-            self.runs, self.optimizers, self.target_updates, gaps, strict=True
+        for run, optimizer, target, gap, sampler, noise in zip(
+            self.runs,
+            self.optimizers,
+            self.target_updates,
+            gaps,
+            self.samplers,
+            self.noise,
+            strict=True,
         ):
             if isinstance(run.loss, APTLoss):
                 run.loss.source_rate_gap.copy_(gap)
             total = None
-            with run.rng.active():
+            with drawing_from(noise):
                 for _ in range(self.updates_per_batch):
                     safe_point()
-                    batch = run.buffer.sample()
+                    batch = sampler.sample_tensordict()
                     losses = gradient_step(run.loss, batch, optimizer, self.grad_clip)
                     target.step()
                     total = losses if total is None else total + losses
@@ -352,11 +381,19 @@ class EagerUpdater(_OffPolicy):
         pass
 
     def state_dict(self) -> dict:
-        return {"optimizers": [optimizer.state_dict() for optimizer in self.optimizers]}
+        return {
+            "optimizers": [optimizer.state_dict() for optimizer in self.optimizers],
+            "samplers": [sampler.generator.get_state() for sampler in self.samplers],
+            "noise": [generator.get_state() for generator in self.noise],
+        }
 
     def load_state_dict(self, state: dict) -> None:
         for optimizer, saved in zip(self.optimizers, state["optimizers"], strict=True):
             optimizer.load_state_dict(saved)
+        for sampler, saved in zip(self.samplers, state["samplers"], strict=True):
+            sampler.generator.set_state(saved)
+        for generator, saved in zip(self.noise, state["noise"], strict=True):
+            generator.set_state(saved)
 
 
 class MinibatchSampler:
@@ -373,13 +410,20 @@ class MinibatchSampler:
         self.generator = torch.Generator().manual_seed(stream_seed(run.seed, "minibatch"))
         self._leaves: list[Tensor] | None = None
 
+    def _index(self) -> Tensor:
+        return torch.randint(len(self.buffer), (self.batch_size,), generator=self.generator)
+
     def sample(self) -> list[Tensor]:
         if self._leaves is None:  # the storage exists after the first extend
             data = self.buffer.storage._storage
             self._leaves = [data.get(key) for key in BATCH_KEYS]
-        index = torch.randint(len(self.buffer), (self.batch_size,), generator=self.generator)
-        index = index.to(self._leaves[0].device)
+        index = self._index().to(self._leaves[0].device)
         return [leaf[index] for leaf in self._leaves]
+
+    def sample_tensordict(self) -> TensorDictBase:
+        """The same draw as `sample`, every stored key, as the eager losses read it."""
+        data = self.buffer.storage._storage
+        return data[self._index().to(data.device)]
 
 
 def stack_minibatches(samples: Sequence[Sequence[Tensor]]) -> dict:
