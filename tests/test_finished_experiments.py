@@ -19,8 +19,20 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "trainers"))
 from script_support.sweep_commands import script_arguments  # noqa: E402
 
-# keys that name a run rather than configure it, or that only reach its output
-NOT_CONFIG = {"task", "seed", "seeds", "resume", "progress_bar", "threads", "device", "hydra"}
+# keys that name a run rather than configure it, that only reach its output, or that change
+# only its speed (`compile`: equal within float rounding, tests/test_fused_update.py)
+NOT_CONFIG = {
+    "task",
+    "seed",
+    "seeds",
+    "resume",
+    "progress_bar",
+    "threads",
+    "device",
+    "hydra",
+    "commit",
+    "compile",
+}
 FINISHED = sorted(
     p.stem
     for p in (ROOT / "trainers" / "config" / "experiment").glob("*.yaml")

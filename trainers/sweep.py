@@ -35,6 +35,7 @@ from aptrl_torchrl.experiments import (
     write_files,
 )
 from aptrl_torchrl.experiments.jobs import STOP, request_stop
+from aptrl_torchrl.run.metrics import source_commit
 
 REPO = Path(__file__).resolve().parent.parent
 EXPERIMENTS = REPO / "trainers" / "config" / "experiment"
@@ -59,25 +60,36 @@ def load_experiment(cfg: DictConfig) -> Experiment:
     return Experiment(**{**experiment.__dict__, "cells": cells})
 
 
+JOB_COLUMNS = (
+    "finished",
+    "task",
+    "algorithm",
+    "seeds",
+    "state",
+    "returncode",
+    "wall_s",
+    "host",
+    "cpus",
+    "commit",
+)
+
+
 def record(outcome: JobOutcome, path: Path) -> None:
-    """One line per finished job in `jobs.csv`: when, what, how, how long and where."""
+    """One line per finished job in `jobs.csv`: when, what, how, how long, where, and the
+    commit it ran at (a file from before the commit column gets it, empty for its rows)."""
+    if path.exists():
+        with path.open(newline="") as f:
+            rows = list(csv.reader(f))
+        if rows and tuple(rows[0]) != JOB_COLUMNS:
+            with path.open("w", newline="") as f:
+                csv.writer(f).writerows(
+                    [list(JOB_COLUMNS)] + [r + [""] * (len(JOB_COLUMNS) - len(r)) for r in rows[1:]]
+                )
     new = not path.exists()
     with path.open("a", newline="") as f:
         writer = csv.writer(f)
         if new:
-            writer.writerow(
-                [
-                    "finished",
-                    "task",
-                    "algorithm",
-                    "seeds",
-                    "state",
-                    "returncode",
-                    "wall_s",
-                    "host",
-                    "cpus",
-                ]
-            )
+            writer.writerow(JOB_COLUMNS)
         job = outcome.job
         writer.writerow(
             [
@@ -90,6 +102,7 @@ def record(outcome: JobOutcome, path: Path) -> None:
                 f"{outcome.wall_s:.1f}",
                 outcome.host,
                 outcome.cpus,
+                source_commit() or "",
             ]
         )
 

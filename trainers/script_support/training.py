@@ -12,7 +12,7 @@ from torchrl.envs import EnvBase
 
 from aptrl_torchrl.run import Driver, Run, RunResult
 from aptrl_torchrl.run.loggers import make_logger
-from aptrl_torchrl.run.metrics import format_summary
+from aptrl_torchrl.run.metrics import format_summary, source_commit
 from aptrl_torchrl.run.streams import stream_seed
 from aptrl_torchrl.run.updaters import Updater
 from aptrl_torchrl.tasks import make_env
@@ -50,7 +50,7 @@ def build_runs(
         settings = run_settings(cfg, seed, algorithm, tracked, actor_choice=source_eval)
         folder.mkdir(parents=True, exist_ok=True)
         config = OmegaConf.to_container(cfg, resolve=True)
-        config.update(seed=seed, seeds=None)
+        config.update(seed=seed, seeds=None, commit=source_commit())  # what reproduces it
         OmegaConf.save(OmegaConf.create(config), folder / "config.yaml")
         mode = cfg.wandb.mode if siblings_of is None else "disabled"
         name = f"{algorithm}-{cfg.task}-s{seed}"
