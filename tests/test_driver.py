@@ -728,3 +728,27 @@ def test_fused_and_eager_apt_runs_give_the_same_curves(tmp_path):
         eager = [float(r[key]) for r in curves["false"]]
         assert fused[:3] == pytest.approx(eager[:3], rel=1e-5, abs=1e-5), key
         assert fused[3:] == pytest.approx(eager[3:], rel=1e-2), key
+
+
+def test_apt_runs_log_where_their_two_actors_part(tmp_path):
+    """Each eval row of an APT-RL run: the mean gap between the target actor's and the
+    source's deterministic actions on the states each visits, and each one's episode length."""
+    source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt")
+    env = make_env(TASK, seed=0)
+    loss, actor = build_apt_loss(env, source, SAC)
+    run = Run(
+        settings(0, 150),
+        tmp_path / "run",
+        loss,
+        actor,
+        env=env,
+        source_actor=loss.source_actor_network,
+    )
+    Driver([make_updater([run])], progress_bar=False).train()
+    rows = read_metrics(tmp_path / "run")
+    for key in ("action_gap_target_states", "action_gap_source_states"):
+        gaps = [float(r[key]) for r in rows]
+        assert all(0 < g < 2 for g in gaps), (key, gaps)
+    for row in rows:  # 50-step episodes (eval.max_steps): HalfCheetah never ends one early
+        assert float(row["target_eval_length"]) == float(row["source_eval_length"]) == 50
+        assert float(row["eval_length"]) == 50

@@ -103,3 +103,50 @@ def test_several_sources_each_get_a_column_and_their_own_erosion_warning(monkeyp
     assert (row["source0_eval_return"], row["source1_eval_return"]) == (90, 20)
     assert row["source_eval_return"] == row["eval_return"] == 20  # the deployed source's
     assert (row["deployed_source_index"], row["target_eval_return"]) == (1, 6)
+
+
+def test_action_gaps_are_measured_on_the_states_of_the_first_policy_of_each_pair():
+    """Pairs (m, n): n's action against m's, on m's own states, every alive step, and each
+    episode's length; the same through an ensemble call (a group) or one call per policy, and
+    no policy acts otherwise."""
+    import torch
+    from tensordict.nn import TensorDictModule
+
+    from aptrl_torchrl import make_env
+
+    task = "ant/legs/T1"
+
+    def policy(gain: float) -> TensorDictModule:
+        return TensorDictModule(
+            lambda obs: torch.tanh(gain * obs[..., 5:13]), ["observation"], ["action"]
+        )
+
+    gains = (1.0, -3.0)
+    policies = [policy(g) for g in gains]
+    plain = evaluation.evaluate_policies(make_env(task, num_envs=4), policies, 2, 7, 60)
+    gaps = evaluation.EvalMeasures([(0, 1), (1, 0)])
+    measured = evaluation.evaluate_policies(
+        make_env(task, num_envs=4), policies, 2, 7, 60, measures=gaps
+    )
+    torch.testing.assert_close(measured, plain, rtol=0, atol=0)  # nothing acted otherwise
+
+    def ensemble(obs):  # [2, E, obs]: both policies in one call
+        return torch.stack([torch.tanh(g * o[..., 5:13]) for g, o in zip(gains, obs, strict=True)])
+
+    grouped = evaluation.EvalMeasures([(0, 1), (1, 0)])
+    evaluation.evaluate_policies(
+        make_env(task, num_envs=4), policies, 2, 7, 60, [([0, 1], ensemble)], grouped
+    )
+    torch.testing.assert_close(grouped.gaps(), gaps.gaps())
+    for m, n in ((0, 1), (1, 0)):  # by hand: roll m out, compare n's actions on its states
+        env, total, lengths = make_env(task), 0.0, []
+        for i in range(2):
+            env.set_seed(7 + i)
+            rollout = env.rollout(60, policies[m], break_when_any_done=True)
+            shadow = policies[n](rollout.select("observation").clone())["action"]
+            total += (shadow - rollout["action"]).abs().mean(-1).sum().item()
+            lengths.append(rollout.shape[0])
+        gap = gaps.gaps()[gaps.pairs.index((m, n))].item()
+        assert gap == pytest.approx(total / sum(lengths))
+        assert gaps.lengths[m].tolist() == lengths  # steps until the first done, or the cap
+    assert gaps.gaps()[0] != gaps.gaps()[1]  # on the other policy's states, another gap

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 import torch
-from helpers import untrained_checkpoint
+from helpers import launch_in_process, untrained_checkpoint
 from hydra import compose, initialize_config_dir
 from tensordict import TensorDict
 
@@ -103,13 +103,15 @@ def deployed_return(row: dict[str, str]) -> float:
         ("humanoid", "humanoid/body/T4", ["tau.mode=off"]),
     ],
 )
-def test_apt_runs_from_a_source_checkpoint(sources, tmp_path, robot, target, options):
-    """One launch per robot (the loss options themselves: `test_loss_options_reach_the_loss`
-    here, their numbers `test_fused_update.py`)."""
+def test_apt_runs_from_a_source_checkpoint(sources, tmp_path, capsys, robot, target, options):
+    """One run per robot, in process as Hydra runs the script (the loss options themselves:
+    `test_loss_options_reach_the_loss` here, their numbers `test_fused_update.py`; real
+    launches: the SAC, reference-mode and refusal tests)."""
     overrides = [f"task={target}", f"source={sources[robot]}", *options]
     if "preset=authors" in options:
         overrides.append("collector.init_random_frames=100")
-    stdout = run_script("apt.py", tmp_path, *overrides).stdout
+    assert launch_in_process("apt", tmp_path, [*TINY, *overrides]) is None
+    stdout = capsys.readouterr().out
     rows = read_metrics(tmp_path)
     assert int(rows[-1]["frames"]) == 300
     trained = [float(r["beta"]) for r in rows[1:]]
@@ -162,18 +164,13 @@ def test_loss_options_reach_the_loss(sources, options, expected):
 
 @pytest.mark.parametrize("options", [[], ["fast=false", "loss.source_choice=cup"]])
 def test_apt_with_two_sources_logs_each_source(sources, tmp_path, options):
-    """source=[a,b] of two other checkpoints: each source's eval return (at frame 0 the
-    checkpoint's own, evaluated here) and beta in metrics.csv, in both update paths."""
+    """source=[a,b] of two other checkpoints (in process): each source's eval return (at
+    frame 0 the checkpoint's own, evaluated here) and beta in metrics.csv, in both update
+    paths."""
     task = "halfcheetah/damping/T1"
     paths = [sources["halfcheetah"], sources["halfcheetah_other"]]
-    run_script(
-        "apt.py",
-        tmp_path,
-        f"task={task}",
-        f"source=[{paths[0]},{paths[1]}]",
-        "tau.mode=off",
-        *options,
-    )
+    overrides = [*TINY, f"task={task}", f"source=[{paths[0]},{paths[1]}]", "tau.mode=off"]
+    assert launch_in_process("apt", tmp_path, [*overrides, *options]) is None
     rows = read_metrics(tmp_path)
     assert int(rows[-1]["frames"]) == 300
     for row in rows:

@@ -38,7 +38,7 @@ from ..analysis.curves import plot_run, plot_seeds
 from ..run_layout import seed_folder
 from ..tasks import make_env, vectorize
 from . import resume
-from .evaluation import BatchedActions, evaluate_policies
+from .evaluation import BatchedActions, EvalMeasures, evaluate_policies
 from .run import Run, RunResult
 from .updaters import Updater
 
@@ -259,14 +259,22 @@ class Driver:
         for updater in self.updaters:
             updater.sync()
         by_run: dict[int, dict[int | None, torch.Tensor]] = {}
-        for (rows, _), returns in zip(self.eval_groups, self.evaluate_groups(), strict=True):
-            for row, row_returns in zip(rows, returns, strict=True):
+        measured: dict[int, dict[str, float]] = {}
+        for (rows, _), (returns, measures) in zip(
+            self.eval_groups, self.evaluate_groups(), strict=True
+        ):
+            for row, row_returns, lengths in zip(rows, returns, measures.lengths, strict=True):
                 run, source = self.evaluated[row]
                 by_run.setdefault(id(run), {})[source] = row_returns
+                measured.setdefault(id(run), {})[source] = lengths.float().mean().item()
+            for (m, _), gap in zip(measures.pairs, measures.gaps().tolist(), strict=True):
+                run, source = self.evaluated[rows[m]]
+                key = "target" if source is None else "source"
+                measured[id(run)][f"action_gap_{key}_states"] = gap
         for run in self.runs:
             mine = by_run[id(run)]
             sources = [mine[i] for i in range(len(run.source_actors))]
-            run.evaluate(mine[None], sources or None)
+            run.evaluate(mine[None], sources or None, measured[id(run)])
         for hook in self.relative_transfer:
             hook.update()
         if self.resume_file is not None:
@@ -274,9 +282,11 @@ class Driver:
             resume.save(self, self.resume_file, self.resume_extra)
             self.timings["resume"] += time.perf_counter() - clock
 
-    def evaluate_groups(self) -> list[torch.Tensor]:
+    def evaluate_groups(self) -> list[tuple[torch.Tensor, EvalMeasures]]:
         """Each task group's deterministic returns [rows, episodes] (`eval_groups`), fused
-        updaters acting through their ensemble (`_batched_actions`)."""
+        updaters acting through their ensemble (`_batched_actions`), with the episodes'
+        lengths and where each APT-RL run's target actor and (first) source part, on either
+        one's states (`EvalMeasures`)."""
         s = self.runs[0].settings.eval
         out = []
         for rows, env in self.eval_groups:
@@ -284,7 +294,20 @@ class Driver:
                 self.evaluated[r][0].evaluator.policy_of(self.evaluated[r][1]) for r in rows
             ]
             groups = self._batched_actions(rows)
-            out.append(evaluate_policies(env, policies, s.episodes, s.seed, s.max_steps, groups))
+            index = {
+                (id(self.evaluated[r][0]), self.evaluated[r][1]): i for i, r in enumerate(rows)
+            }
+            pairs = []
+            for r in rows:
+                run, source = self.evaluated[r]
+                if source is None and (id(run), 0) in index:
+                    target, first = index[(id(run), None)], index[(id(run), 0)]
+                    pairs += [(target, first), (first, target)]
+            measures = EvalMeasures(pairs)
+            returns = evaluate_policies(
+                env, policies, s.episodes, s.seed, s.max_steps, groups, measures
+            )
+            out.append((returns, measures))
         return out
 
     def _batched_actions(

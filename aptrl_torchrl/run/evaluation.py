@@ -56,6 +56,72 @@ def seed_episodes(env: EnvBase, seeds: Sequence[int]) -> None:
     env.reset(seed=[int(seed) for seed in seeds])
 
 
+class EvalMeasures:
+    """What an evaluation measures besides the returns: each episode's length [M, E] (steps
+    until its first done, or the cap), and, for each pair (m, n) of policies, where the two
+    part: the mean absolute difference per action dimension between n's deterministic action
+    and m's, on the states that m's own episodes visit (every step it is alive). APT-RL's
+    target actor can copy its source on the source's states and still fail on its own: the
+    pair (target, source) measures the latter, (source, target) the former."""
+
+    def __init__(self, pairs: Sequence[tuple[int, int]] = ()) -> None:
+        self.pairs = [(int(m), int(n)) for m, n in pairs]
+        self.lengths: Tensor | None = None
+        self._sums = torch.zeros(len(self.pairs), dtype=torch.float64)
+        self._counts = torch.zeros(len(self.pairs), dtype=torch.float64)
+
+    def step(self, alive: Tensor) -> None:
+        """One step of the episodes alive [M, E]."""
+        self.lengths = alive.long() if self.lengths is None else self.lengths + alive.long()
+
+    def add(self, actions: Tensor, shadows: Tensor, alive: Tensor) -> None:
+        """One step's gaps: `actions` [M, E, A] as acted, `shadows` [P, E, A] (pair p: policy
+        n's action on m's states), `alive` [M, E]."""
+        for p, (m, _) in enumerate(self.pairs):
+            gap = (shadows[p] - actions[m]).abs().mean(-1)
+            self._sums[p] += float(gap[alive[m]].sum())
+            self._counts[p] += float(alive[m].sum())
+
+    def gaps(self) -> Tensor:
+        """The pairs' mean gaps [P] (NaN for a pair with no alive step)."""
+        return (self._sums / self._counts).float()
+
+
+def _shadow_actions(
+    gaps: EvalMeasures,
+    policies: Sequence[Callable],
+    grouped: Sequence[tuple[list[int], BatchedActions]],
+    observation: Tensor,
+    state: TensorDictBase,
+    episodes: int,
+) -> Tensor:
+    """Policy n's actions on policy m's observations [P, E, A], for each pair (m, n): one
+    extra ensemble call per group that holds a pair's n (each n shadows one m at a time)."""
+    out: list[Tensor | None] = [None] * len(gaps.pairs)
+    done: set[int] = set()
+    for rows, act in grouped:
+        member = {row: i for i, row in enumerate(rows)}
+        pending = [(p, m, n) for p, (m, n) in enumerate(gaps.pairs) if n in member]
+        while pending:  # one call per batch in which each n shadows one m
+            batch, rest, shadowing = [], [], set()
+            for item in pending:
+                (rest if item[2] in shadowing else batch).append(item)
+                shadowing.add(item[2])
+            swapped = observation[rows].clone()
+            for _, m, n in batch:
+                swapped[member[n]] = observation[m]
+            acted = act(swapped)
+            for p, _, n in batch:
+                out[p] = acted[member[n]]
+                done.add(p)
+            pending = rest
+    for p, (m, n) in enumerate(gaps.pairs):
+        if p not in done:
+            episodes_of_m = slice(m * episodes, (m + 1) * episodes)
+            out[p] = policies[n](state[episodes_of_m].clone())["action"]
+    return torch.stack(out)
+
+
 @torch.no_grad()
 def evaluate_policies(
     env: EnvBase,
@@ -64,6 +130,7 @@ def evaluate_policies(
     seed: int,
     max_steps: int = 1000,
     batched_actions: Sequence[tuple[Sequence[int], BatchedActions]] = (),
+    measures: EvalMeasures | None = None,
 ) -> torch.Tensor:
     """Deterministic returns [M, episodes] of M policies, all episodes stepped together: `env`
     is a vector env of ``M * episodes`` sub-envs (`make_env(task, num_envs=...)`), sub-env
@@ -75,7 +142,8 @@ def evaluate_policies(
     `batched_actions` lists (rows, act): the policies at `rows` act through one call of `act`
     on their observations [len(rows), episodes, obs] (a fused ensemble's,
     `FusedUpdater.deterministic_actions`) instead of one torchrl call each; every other policy
-    acts through one call on its `episodes` sub-envs.
+    acts through one call on its `episodes` sub-envs. `measures` (`EvalMeasures`) also takes
+    the episodes' lengths and where pairs of the policies part, changing nothing they do.
     """
     m_count = len(policies)
     if env.batch_size != torch.Size([m_count * episodes]):
@@ -101,6 +169,13 @@ def evaluate_policies(
             for m in alone:
                 episodes_of_m = slice(m * episodes, (m + 1) * episodes)
                 actions[episodes_of_m] = policies[m](state[episodes_of_m])["action"]
+            if measures is not None:
+                measures.step(alive.view(shape))
+                if measures.pairs:
+                    shadows = _shadow_actions(
+                        measures, policies, grouped, observation, state, episodes
+                    )
+                    measures.add(per_policy, shadows, alive.view(shape))
             state["action"] = actions
             transition, state = env.step_and_maybe_reset(state)
             returns += transition["next", "reward"].reshape(-1) * alive

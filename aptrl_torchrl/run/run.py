@@ -356,11 +356,18 @@ class Run:
         return self.frames >= self.next_eval
 
     def evaluate(
-        self, returns: torch.Tensor | None = None, source_returns: torch.Tensor | None = None
+        self,
+        returns: torch.Tensor | None = None,
+        source_returns: torch.Tensor | None = None,
+        measured: dict[str | int | None, float] | None = None,
     ) -> dict[str, float]:
         """Evaluate now (the torchrl modules must hold the latest weights), log, checkpoint;
-        `returns`, `source_returns`: the episodes' returns, when already computed."""
+        `returns`, `source_returns`: the episodes' returns, when already computed; `measured`:
+        what the `Driver`'s evaluation measured besides them (`EvalMeasures`): the mean episode
+        length per policy (keyed None for the target actor, i for source i) and the actors'
+        action gaps (keyed by column)."""
         extra = self.losses.pop(self.settings.tracked)
+        extra.update(self._measured_columns(measured or {}))
         if self.source_actor is not None:  # the share of frames the source acted, and the
             extra["source_acted"] = self.acted["source"] / max(self.acted["frames"], 1)
             self.acted = {"frames": 0, "source": 0}
@@ -390,6 +397,22 @@ class Run:
         self.save_checkpoint(row)
         self.start()  # the heartbeat
         return row
+
+    def _measured_columns(self, measured: dict[str | int | None, float]) -> dict[str, float]:
+        """`evaluate`'s `measured` as columns: `eval_length` (the deployed policy's mean
+        episode length; a Humanoid that falls ends its episode early), and for APT-RL each
+        actor's (`target_eval_length`, `source_eval_length` or `source<i>_eval_length`)."""
+        columns = {k: v for k, v in measured.items() if isinstance(k, str)}
+        if None not in measured:
+            return columns
+        deployed = self.deployed_source_index if self.deploys_source else None
+        columns["eval_length"] = measured[deployed]
+        if self.source_actors:
+            columns["target_eval_length"] = measured[None]
+            for i in range(len(self.source_actors)):
+                name = "source" if len(self.source_actors) == 1 else f"source{i}"
+                columns[f"{name}_eval_length"] = measured[i]
+        return columns
 
     @property
     def last_row(self) -> dict[str, float] | None:
