@@ -250,6 +250,28 @@ def test_the_parts_of_the_advantage_gap_are_drawn_when_logged(tmp_path):
         assert (folder / name).stat().st_size > 1000
 
 
+def test_episode_lengths_and_action_gaps_are_drawn_when_logged(tmp_path):
+    """eval_length (a Humanoid that falls ends early) and the actors' action gap: a figure
+    each, only once runs log them."""
+    from aptrl_torchrl.analysis.report import write_report
+
+    folder = make_results(tmp_path / "toy", {DAMPING[0]: 300})
+    write_report(folder)
+    assert not (folder / "eval_length.png").exists() and not (folder / "action_gap.png").exists()
+    logged = {
+        "eval_length": [1000, 200, 350, 1000],
+        "action_gap_target_states": [0.9, 0.5, 0.3, 0.2],
+    }
+    for seed in range(5):
+        write_run(folder / DAMPING[0] / "apt_logged" / f"seed{seed}", [0, 1, 2, 3], extra=logged)
+    results = ExperimentResults.load(folder)
+    _, lengths = results.curve_matrix(DAMPING[0], "apt_logged", "eval_length")
+    np.testing.assert_allclose(lengths, [logged["eval_length"]] * 5)
+    write_report(folder)
+    for name in ("eval_length.png", "action_gap.png"):
+        assert (folder / name).stat().st_size > 1000
+
+
 def test_every_algorithm_of_a_large_report_gets_its_own_line():
     """Up to 20 variants beyond the named ones: no two share colour and line style."""
     from aptrl_torchrl.analysis.report_figures import COLORS, color, line_style

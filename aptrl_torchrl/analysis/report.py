@@ -444,6 +444,31 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
                 title=f"the source actor's return on the target while APT-RL trains it ({band})",
             ),
         ),
+        (
+            "eval_length.png",
+            curves_figure(
+                results,
+                main,
+                [*MAIN, *apt_variants, *several],
+                folder / "eval_length.png",
+                column="eval_length",
+                ylabel="episode length (steps)",
+                title="the deployed policy's evaluation episode length: a robot that falls "
+                f"ends its episode early ({band})",
+            ),
+        ),
+        (
+            "action_gap.png",
+            curves_figure(
+                results,
+                main,
+                apt_variants,
+                folder / "action_gap.png",
+                column="action_gap_target_states",
+                ylabel="mean |a_mu - a_pi| per action dim",
+                title=f"where APT-RL's two actors part, on the target actor's own states ({band})",
+            ),
+        ),
     ]
     figures.append(
         ("source_weights.png", source_weights_figure(results, folder / "source_weights.png"))
