@@ -471,7 +471,10 @@ def test_a_subclass_of_the_losses_is_refused():
 
 # -- the compiled terms (`FusedUpdate.compile_terms`) ------------------------------------
 def compiled_equals_eager(options: dict) -> None:
-    """The compiled terms on `APTLoss`'s own draws: its losses and gradients to 1e-5."""
+    """The compiled terms on `APTLoss`'s own draws: its losses and gradients to 1e-5 (each
+    test a fresh Dynamo cache: one process compiling 27 instances would pass torch's limit of
+    8 graphs per function, a limit no script reaches)."""
+    torch._dynamo.reset()
     loss = make_loss("apt", **options)
     batch = random_batch(48, seed=3)
     out, draws, grads = eager(loss, batch)

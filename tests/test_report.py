@@ -407,3 +407,23 @@ def test_the_multi_source_section_compares_with_the_better_single_source(tmp_pat
     first = section.split("`apt_multi_cup` on")[0]
     assert "No cell to compare with has run on this target yet." in first
     assert "| `apt_multi` minus |" not in first
+
+
+def test_the_claims_table_judges_each_robot_on_its_own_targets(tmp_path):
+    """One column per robot: the report's verdict on that column's targets only, the deciding
+    comparison and the experiment; a robot whose experiment has not run says so."""
+    from aptrl_torchrl.analysis.robots_table import CLAIMS, claims_table
+
+    make_results(tmp_path / "cheetah", {DAMPING[0]: 300, "halfcheetah/reward/T1": -400})
+    columns = [
+        ("damping", "cheetah", "halfcheetah/damping/"),
+        ("reward", "cheetah", "halfcheetah/reward/"),
+        ("humanoid", "humanoid_none", "humanoid/body/"),
+    ]
+    lines = claims_table(tmp_path, columns).splitlines()
+    assert lines[0] == "| claim | damping | reward | humanoid |" and len(lines) == 2 + len(CLAIMS)
+    beats_sac = [cell.strip() for cell in lines[2].strip("|").split("|")]
+    assert beats_sac[1].startswith("**reproduced**: halfcheetah/damping/T1: 250 ")  # AUC: 5/6
+    assert beats_sac[2].startswith("**not reproduced**: halfcheetah/reward/T1: -333 ")
+    assert beats_sac[1].endswith("(cheetah)") and "reward" not in beats_sac[1]
+    assert beats_sac[3] == "not run yet (humanoid_none)"

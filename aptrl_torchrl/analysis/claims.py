@@ -32,6 +32,7 @@ class Claim:
     text: str
     verdict: str
     evidence: str
+    decisive: str = ""  # the one comparison that decides the verdict, for tables
 
     def line(self) -> str:
         return f"{self.number}. **{self.text}**: {self.verdict}. {self.evidence}"
@@ -75,6 +76,12 @@ def _describe(pairs: Sequence[tuple[str, Estimate]]) -> str:
     return "; ".join(f"{name}: {e.format()} ({outcome(e)})" for name, e in pairs)
 
 
+def _weakest(pairs: Sequence[tuple[str, Estimate]]) -> str:
+    """The comparison of the lowest CI end: what decides an "at least as good everywhere"."""
+    name, estimate = min(pairs, key=lambda pair: pair[1].low)
+    return f"{name}: {estimate.format()} ({outcome(estimate)})"
+
+
 def claim_beats_scratch(
     results: ExperimentResults, tasks: Sequence[str], planned: Sequence[str] = (), apt: str = "apt"
 ) -> Claim:
@@ -102,7 +109,8 @@ def claim_beats_scratch(
     evidence += "; final-return difference: " + _describe(finals)
     if missing:
         evidence += f". Not run yet: {', '.join(missing)}"
-    return Claim(1, text, verdict, evidence)
+    decisive = _weakest(pairs) + (f"; not run yet: {', '.join(missing)}" if missing else "")
+    return Claim(1, text, verdict, evidence, decisive)
 
 
 def claim_beats_repaint(
@@ -120,7 +128,8 @@ def claim_beats_repaint(
         if "worse" in outcomes
         else INCONCLUSIVE
     )
-    return Claim(2, text, verdict, "AUC difference APT-RL - REPAINT: " + _describe(pairs))
+    evidence = "AUC difference APT-RL - REPAINT: " + _describe(pairs)
+    return Claim(2, text, verdict, evidence, _weakest(pairs))
 
 
 def similarity_order(similarity: pd.DataFrame | None, tasks: Sequence[str]) -> list[str]:
@@ -159,7 +168,11 @@ def claim_finetuning(
         verdict = INCONCLUSIVE
     basis = similarity_basis(similarity, tasks)
     evidence = f"Most similar ({basis}): {order[0]}. AUC difference fine-tuning - APT-RL: "
-    return Claim(3, text, verdict, evidence + _describe(pairs))
+    deciding = (
+        pairs[0] if first != "better" or not rest else max(pairs[1:], key=lambda p: p[1].high)
+    )
+    decisive = f"fine-tuning - APT-RL, {_describe([deciding])}"
+    return Claim(3, text, verdict, evidence + _describe(pairs), decisive)
 
 
 def tau_gap(
@@ -208,7 +221,9 @@ def claim_tau_follows_similarity(
         verdict = NOT_REPRODUCED
     elif all(outcome(g) == "better" for _, _, g in gaps):
         verdict = REPRODUCED
-    return Claim(4, text, verdict, evidence)
+    a, b, weakest = min(gaps, key=lambda gap: gap[2].low)
+    decisive = f"Spearman {rho:+.2f}; weakest gap {a} - {b}: {weakest.format()}"
+    return Claim(4, text, verdict, evidence, decisive)
 
 
 def seed_mean(values: np.ndarray, reps: int = REPS, seed: int = 0) -> Estimate:
@@ -228,6 +243,7 @@ def claim_beta(results: ExperimentResults, family: Sequence[str], apt: str = "ap
     text = "beta drops early and settles near 1"
     low_one, high_one = BETA_NEAR_ONE
     rows, refuted, confirmed = [], False, True
+    refuting, undecided = [], []  # the rows that refute the claim, or leave it open
     for task in family:
         if apt not in results.algorithms(task):
             continue
@@ -244,6 +260,10 @@ def claim_beta(results: ExperimentResults, family: Sequence[str], apt: str = "ap
         refuted |= no_drop or away
         confirmed &= drops and settles
         rows.append(f"{task}: early drop {drop.format(2)}, late level {level.format(2)}")
+        if no_drop or away:
+            refuting.append(rows[-1])
+        elif not (drops and settles):
+            undecided.append(rows[-1])
     if not rows:
         return Claim(5, text, INCONCLUSIVE, "No APT-RL run of the family logged beta_t thrice.")
     verdict = NOT_REPRODUCED if refuted else REPRODUCED if confirmed else INCONCLUSIVE
@@ -251,7 +271,8 @@ def claim_beta(results: ExperimentResults, family: Sequence[str], apt: str = "ap
         f"Seed means [95% CI] on the family's targets (drop: 1 - early min / first, needs > "
         f"{BETA_DROP:g}; level: mean of the last three, needs [{low_one:g}, {high_one:g}]): "
     )
-    return Claim(5, text, verdict, evidence + "; ".join(rows))
+    decisive = (refuting or undecided or rows)[0]
+    return Claim(5, text, verdict, evidence + "; ".join(rows), decisive)
 
 
 def claim_fixed_beta(
@@ -294,7 +315,8 @@ def claim_fixed_beta(
     verdict = (
         REPRODUCED if set(far) == {"better"} else NOT_REPRODUCED if "worse" in far else INCONCLUSIVE
     )
-    return Claim(6, text, verdict, "AUC difference APT-RL - fixed beta: " + _describe(pairs))
+    evidence = "AUC difference APT-RL - fixed beta: " + _describe(pairs)
+    return Claim(6, text, verdict, evidence, _weakest(pairs))
 
 
 def judge_claims(

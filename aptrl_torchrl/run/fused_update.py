@@ -506,7 +506,9 @@ class FusedUpdate(nn.Module):
         first step of each kind (before and after a delayed source update starts) runs
         eagerly and counts them, so the compiled steps draw exactly what the eager ones
         would. The graph is built for one batch shape (`dynamic=False`); Adam, clipping and
-        the Polyak updates stay eager (fused and foreach kernels already)."""
+        the Polyak updates stay eager (fused and foreach kernels already). Each compiled
+        instance is one more graph of the same function: torch allows 8 per process
+        (`torch._dynamo.config.recompile_limit`); a script compiles one or two."""
         if not any(shutil.which(cc) for cc in (os.environ.get("CXX", "g++"), "g++", "c++")):
             print(
                 "compile=true: no C++ compiler found; the eager fused update runs.", file=sys.stderr
