@@ -7,7 +7,8 @@ task: halfcheetah/damping/source # the task (Tasks below)
 seed: 0                   # the run's seed (networks, buffer sampling, env resets)
 seeds: null             # e.g. [0,1,2,3]: K runs in one process, one fused update
 fast: true              # the fused ensemble update (same loss functions as the torchrl
-                        # losses); false: each run's torchrl loss, eagerly (reference)
+                        # losses); false: each run's torchrl loss, eagerly (the reference:
+                        # the same draws, the same run up to float rounding)
 compile: false          # true: the fused update's loss terms compiled by torch.compile
                         # (inductor; benchmarks/README.md); needs fast=true and a C++ compiler
 device: cpu             # cpu | cuda | auto (cuda when available): networks, losses, buffers
