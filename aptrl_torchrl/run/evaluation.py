@@ -88,7 +88,7 @@ class EvalMeasures:
 
 
 def _shadow_actions(
-    gaps: EvalMeasures,
+    measures: EvalMeasures,
     policies: Sequence[Callable],
     grouped: Sequence[tuple[list[int], BatchedActions]],
     observation: Tensor,
@@ -97,11 +97,11 @@ def _shadow_actions(
 ) -> Tensor:
     """Policy n's actions on policy m's observations [P, E, A], for each pair (m, n): one
     extra ensemble call per group that holds a pair's n (each n shadows one m at a time)."""
-    out: list[Tensor | None] = [None] * len(gaps.pairs)
+    out: list[Tensor | None] = [None] * len(measures.pairs)
     done: set[int] = set()
     for rows, act in grouped:
         member = {row: i for i, row in enumerate(rows)}
-        pending = [(p, m, n) for p, (m, n) in enumerate(gaps.pairs) if n in member]
+        pending = [(p, m, n) for p, (m, n) in enumerate(measures.pairs) if n in member]
         while pending:  # one call per batch in which each n shadows one m
             batch, rest, shadowing = [], [], set()
             for item in pending:
@@ -115,7 +115,7 @@ def _shadow_actions(
                 out[p] = acted[member[n]]
                 done.add(p)
             pending = rest
-    for p, (m, n) in enumerate(gaps.pairs):
+    for p, (m, n) in enumerate(measures.pairs):
         if p not in done:
             episodes_of_m = slice(m * episodes, (m + 1) * episodes)
             out[p] = policies[n](state[episodes_of_m].clone())["action"]

@@ -41,23 +41,35 @@ from .source_floor import SourceFloor
 from .streams import stream_seed
 
 
+@contextmanager
+def drawing_from(generator: torch.Generator) -> Iterator[None]:
+    """Torch's global RNG (what torchrl's distributions sample with) drawing from `generator`'s
+    stream, which then continues where the draws left it."""
+    outer = torch.get_rng_state()
+    torch.set_rng_state(generator.get_state())
+    try:
+        yield
+    finally:
+        generator.set_state(torch.get_rng_state())
+        torch.set_rng_state(outer)
+
+
 class RunRNG:
     """A run's own stream of torch's global RNG (what torchrl modules sample with)."""
 
     def __init__(self, seed: int) -> None:
-        with torch.random.fork_rng(devices=[]):
-            torch.manual_seed(seed)
-            self.state = torch.get_rng_state()
+        self.generator = torch.Generator().manual_seed(seed)
 
-    @contextmanager
-    def active(self) -> Iterator[None]:
-        outer = torch.get_rng_state()
-        torch.set_rng_state(self.state)
-        try:
-            yield
-        finally:
-            self.state = torch.get_rng_state()
-            torch.set_rng_state(outer)
+    @property
+    def state(self) -> torch.Tensor:
+        return self.generator.get_state()
+
+    @state.setter
+    def state(self, state: torch.Tensor) -> None:
+        self.generator.set_state(state)
+
+    def active(self):
+        return drawing_from(self.generator)
 
 
 def strict_json(value: Any) -> Any:

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import sys
 import warnings
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Sequence
 from typing import Protocol
 
 import torch
@@ -31,7 +30,7 @@ from ..objectives.apt_loss import source_name, stage_keys, update_stages
 from .episodes import source_actor_name
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
-from .run import Run
+from .run import Run, drawing_from
 from .settings import probed_candidates, probes_do_not_fit
 from .streams import stream_seed
 
@@ -122,20 +121,6 @@ def random_actions(runs: Sequence[Run], spec) -> Tensor:
     low, high = spec.space.low, spec.space.high
     draws = [torch.rand(spec.shape, generator=run.generator) for run in runs]
     return low + (high - low) * torch.stack(draws)
-
-
-@contextmanager
-def drawing_from(generator: torch.Generator) -> Iterator[None]:
-    """Torch's global RNG (what torchrl's distributions sample with) drawing from `generator`'s
-    stream, which then continues where the draws left it: the eager reference draws what the
-    fused path draws from its generators."""
-    outer = torch.get_rng_state()
-    torch.set_rng_state(generator.get_state())
-    try:
-        yield
-    finally:
-        generator.set_state(torch.get_rng_state())
-        torch.set_rng_state(outer)
 
 
 def random_normal(runs: Sequence[Run], shape: torch.Size) -> Tensor:
