@@ -51,14 +51,16 @@ class EpisodeLedger:
             raise ValueError(f"actor must be one of {self.actors}, got {actor!r}.")
         self._pending.append(actor)
 
-    def observe(self, batch: TensorDictBase) -> None:
+    def observe(self, batch: TensorDictBase) -> list[tuple[str, float, int]]:
         """A run's collected frames [T] (with `is_init` and the `RewardSum` episode reward),
         the last T frames whose actors were noted (earlier notes, of frames collected but never
-        observed, are dropped)."""
+        observed, are dropped). The whole episodes that ended in them: (actor, return, steps)
+        each."""
         frames_seen = batch.numel()
+        ended: list[tuple[str, float, int]] = []
         if len(self._pending) < frames_seen or "is_init" not in batch.keys():
             self._pending.clear()
-            return
+            return ended
         self._pending = self._pending[-frames_seen:]
         starts = batch["is_init"].reshape(-1).tolist()
         dones = batch["next", "done"].reshape(-1).tolist()
@@ -79,8 +81,10 @@ class EpisodeLedger:
                     self.returns[self._episode] = total
                     self.episodes[self._episode] = self.episodes.get(self._episode, 0) + 1
                     self.episode_rates[self._episode] = total / self._steps
+                    ended.append((self._episode, total, self._steps))
                 self._episode = None
         self._pending.clear()
+        return ended
 
     def frames_since(self, actor: str) -> float:
         """Frames observed since `actor` last acted (inf if it never did)."""

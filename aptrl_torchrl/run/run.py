@@ -27,6 +27,7 @@ from torchrl.envs import EnvBase
 from torchrl.objectives import LossModule
 from torchrl.record.loggers import Logger
 
+from ..actor_choice import EvidenceChoice, source_index
 from ..checkpoint import save_checkpoint
 from ..device import resolve_device
 from ..models import actor_network_widths
@@ -189,6 +190,15 @@ class Run:
                     f"source_floor keeps APT-RL's source actors: {settings.algorithm} has none."
                 )
             self.source_floor = SourceFloor(len(self.source_actors), settings.source_floor_critic)
+        # `collector.behaviour=evidence`: the component that chooses who acts and is deployed
+        self.choice: EvidenceChoice | None = None
+        if settings.collect.behaviour == "evidence":
+            self.choice = EvidenceChoice(
+                len(self.source_actors),
+                settings.evidence_max_age,
+                settings.evidence_z,
+                frozen_sources=not getattr(loss, "sync_source", True),
+            )
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
@@ -262,6 +272,8 @@ class Run:
                 self.source_betas = [float(losses[f"beta{i}"]) for i in sources]
             else:
                 self.source_worths = [float(losses["advantage_source"]) - target]
+        if self.choice is not None:
+            self.choice.updated(self.updates)
         self.losses.add(losses)
         self._logged.add(losses)
         if self.logger is not None and self.frames >= self._next_log:
@@ -276,6 +288,8 @@ class Run:
         """The source that is, or would be, deployed: by measured returns (`deploy="returns"`:
         `EpisodeLedger.best_source`; `"episodes"`: the largest last training return), else the
         one that may act (`_acting_candidate`)."""
+        if self.choice is not None:
+            return source_index(self.choice.deployed()) or 0
         if self.settings.deploy == "returns":
             return self.ledger.best_source()
         if self.settings.deploy == "episodes":
@@ -286,6 +300,8 @@ class Run:
     def deploys_source(self) -> bool:
         """A source (`deployed_source_index`) is the deployed policy (`RunSettings.deploy`)."""
         deploy = self.settings.deploy
+        if self.choice is not None:
+            return self.choice.deployed() != "target"
         if deploy == "returns":
             return self.ledger.source_earns_more(self.deployed_source_index)
         if deploy == "episodes":
@@ -318,7 +334,10 @@ class Run:
         reward per step. Any behaviour: a stale deployed source plays the episode
         (`RunSettings.deploy_refresh_frames`)."""
         behaviour = self.settings.collect.behaviour
-        if behaviour == "returns":
+        if self.choice is not None:
+            index = source_index(self.choice.episode_start())
+            self.acting_source, self.acting_index = index is not None, index or 0
+        elif behaviour == "returns":
             self._choose_by_returns()
         elif behaviour in ("worth", "guarded"):
             self.acting_index = self._acting_candidate()
@@ -358,6 +377,12 @@ class Run:
         self.refreshes += 1
         return True
 
+    def episodes_ended(self, ended: list[tuple[str, float, int]]) -> None:
+        """The whole training episodes (actor, return, steps) of the last observed batch."""
+        if self.choice is not None:
+            for actor, episode_return, steps in ended:
+                self.choice.episode_ended(actor, episode_return, steps)
+
     def count_acting(self) -> None:
         """One frame after the warm-up, by the source or the target actor."""
         self.acted["frames"] += 1
@@ -385,6 +410,8 @@ class Run:
             self.acted = {"frames": 0, "source": 0}
             for actor in self.ledger.actors[:-1]:  # last training episode each actor played
                 extra[f"train_return_{actor}"] = self.ledger.last_return(actor)
+            if self.choice is not None:  # what the choice read: each actor's lower bound
+                extra.update(self.choice.columns())
             if self.source_floor is not None:  # how often a source's kept weights came back
                 extra["source_restores"] = self.source_floor.restores
             if self.settings.deploy_refresh_frames is not None:  # episodes a refresh played
@@ -534,6 +561,7 @@ class Run:
                 "ledger": self.ledger.state_dict(),
                 "target_from_source": self.target_from_source,
                 "source_floor": self.source_floor and self.source_floor.state_dict(),
+                "component": self.choice and self.choice.state_dict(),
             },
         }
 
@@ -574,6 +602,8 @@ class Run:
             self.target_from_source = choice.get("target_from_source")
             if self.source_floor is not None and choice.get("source_floor"):
                 self.source_floor.load_state_dict(choice["source_floor"])
+            if self.choice is not None:
+                self.choice.load_state_dict(choice["component"])
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

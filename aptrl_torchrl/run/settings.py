@@ -19,8 +19,8 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
 
 
 # who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
-BEHAVIOURS = ("target", "worth", "guarded", "returns")
-DEPLOYS = ("target", "worth", "returns", "episodes")
+BEHAVIOURS = ("target", "worth", "guarded", "returns", "evidence")
+DEPLOYS = ("target", "worth", "returns", "episodes", "evidence")
 # how APT-RL's target actor (and critic) start their updates (`RunSettings.init_target`)
 INIT_TARGETS = ("scratch", "source", "guarded")
 # which critic a source floor keeps with a source's best actor (`RunSettings.source_floor_critic`)
@@ -267,6 +267,11 @@ class RunSettings:
     `behaviour="guarded"`) before the target actor or random actions have played, as after a
     warm-up the sources played throughout. ``"sources"`` (default, design section 20): the
     best other source's; ``"none"``: nothing, each source unchecked until then.
+
+    ``behaviour="evidence"`` with ``deploy="evidence"`` (APT-RL only): `EvidenceChoice`, who
+    acts and who is deployed by fresh training returns; `evidence_max_age`: updates an
+    episode's return stays evidence of its actor; `evidence_z`: the deployed actor's lower
+    bound is its mean fresh return minus this many standard errors.
     """
 
     task: str
@@ -284,9 +289,18 @@ class RunSettings:
     source_floor: bool = False
     source_floor_critic: str = "trained"
     rate_reference: str = "sources"
+    evidence_max_age: int = 5000
+    evidence_z: float = 1.0
 
     def __post_init__(self) -> None:
         _choice("deploy", self.deploy, DEPLOYS)
+        if (self.deploy == "evidence") != (self.collect.behaviour == "evidence"):
+            raise ValueError(
+                "collector.behaviour=evidence and deploy=evidence are one choice "
+                f"(`EvidenceChoice`): set both, got behaviour={self.collect.behaviour!r}, "
+                f"deploy={self.deploy!r}."
+            )
+        _positive("evidence_max_age", self.evidence_max_age)
         if self.deploy_refresh_frames is not None:
             _positive("deploy_refresh_frames", self.deploy_refresh_frames)
             if self.deploy != "returns":

@@ -291,7 +291,7 @@ class _OffPolicy:
     def observe(self, batch: TensorDictBase) -> None:
         self._batch_frames = 0
         for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
-            run.ledger.observe(run_batch)
+            run.episodes_ended(run.ledger.observe(run_batch))
             run.buffer.extend(run_batch.to(run.device))
 
 

@@ -86,6 +86,11 @@ rate_reference: sources   # what a source's reward per step is measured against 
                           # deploy=returns, behaviour=guarded) before the target actor or random
                           # actions played: sources (the best other source's; design section
                           # 20) | none (nothing: unchecked until then)
+evidence:                 # collector.behaviour=evidence, deploy=evidence (EvidenceChoice):
+  max_age: 5000           # updates a training episode's return stays evidence of its actor;
+                          # an actor with none fresher plays the next episode
+  z: 1.0                  # the deployed actor: the largest mean fresh return minus z
+                          # standard errors
 eval:
   interval: 2000          # frames between evaluations
 

@@ -71,5 +71,5 @@ sets:
     reserved_for: [choice_verdict]
   - seeds: [1100, 1101, 1102, 1103, 1104]
     role: selection
-    experiments: []
+    experiments: [choice_selection, choice_selection_ant]
     reserved_for: [choice_selection]

@@ -118,6 +118,8 @@ def run_settings(
     optim = cfg.optim
     apt = with_options_before(cfg) if actor_choice else None
     behaviour = apt.collector.behaviour if apt else "target"
+    evidence = OmegaConf.select(apt, "evidence") if apt else None
+    evidence = evidence or OmegaConf.create({"max_age": 5000, "z": 1.0})
     return RunSettings(
         task=cfg.task,
         seed=seed,
@@ -153,6 +155,8 @@ def run_settings(
         source_floor=bool(apt.source_floor) if apt else False,
         source_floor_critic=apt.source_floor_critic if apt else FLOOR_CRITIC_BEFORE_OPTION,
         rate_reference=apt.rate_reference if apt else "sources",
+        evidence_max_age=evidence.max_age,
+        evidence_z=evidence.z,
     )
 
 

@@ -1,0 +1,32 @@
+# Selection of the choice component's default (docs/design.md section 25), on seeds 1100-1104,
+# which only this experiment chooses on (trainers/config/seed_registry.yaml). Candidates:
+# `apt_evidence` (EvidenceChoice: fresh training returns choose who acts and the lower bound
+# who is deployed) with and without the source floor, against the default it would replace
+# (`apt`) and fine-tuning: HalfCheetah reward T1 and damping T1 at 15k frames (apt_heldout's
+# settings); Ant legs T1 in choice_selection_ant.
+defaults:
+  - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
+  - _self_
+
+name: choice_selection
+description: The choice component's candidates on HalfCheetah reward T1 and damping T1 at 15k frames, seeds 1100-1104
+frames: 15000
+seeds: [1100, 1101, 1102, 1103, 1104]
+seeds_role: selection      # they choose the default; never a verdict
+overrides: [eval.episodes=5, wandb.mode=disabled, logger=csv, progress_bar=false]
+algorithms:
+  apt_evidence:
+    script: apt
+    overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
+                collector.behaviour=evidence, deploy=evidence]
+  apt_evidence_nofloor:
+    script: apt
+    overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
+                collector.behaviour=evidence, deploy=evidence, source_floor=false]
+grid:
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
+    algorithms: [apt_evidence]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
+    algorithms: [apt_evidence_nofloor]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
+    algorithms: [finetune, apt, zeroshot]
