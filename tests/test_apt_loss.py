@@ -151,43 +151,6 @@ def test_worth_beta_against_known_critics(mode_actions, reduction):
     torch.testing.assert_close(out["beta"], beta.mean())
 
 
-@pytest.mark.parametrize("reduction", ["batch", "sample"])
-def test_improvement_beta_judges_both_actions_by_the_source_critic(mode_actions, reduction):
-    """A_S - A_T = (1 - gamma) ([Q_S(a_mu) - alpha log mu] - [Q_S(a_pi) - alpha log pi]):
-    both actions under the source's own critic; the target critic plays no part."""
-    w_source = torch.tensor([-0.4, 2.0])
-    batch = random_batch(64)
-    outs = []
-    for w_target in (torch.tensor([0.7, -1.3]), torch.tensor([-5.0, 9.0])):
-        loss = worth_loss(
-            w_target, w_source, (30.0, 20.0), advantage="improvement", beta_reduction=reduction
-        )
-        outs.append(loss(batch.clone()))
-    a_pi, a_mu = modes(loss, batch["observation"])
-    adv_source = 0.01 * (a_mu @ w_source + 20.0 - ALPHA * a_mu.sum(-1))
-    adv_target = 0.01 * (a_pi @ w_source + 20.0 - ALPHA * a_pi.sum(-1))
-    gap = adv_source - adv_target
-    beta = torch.exp(gap.mean()).expand(64) if reduction == "batch" else torch.exp(gap)
-    for out in outs:
-        torch.testing.assert_close(out["advantage_source"], adv_source.mean())
-        torch.testing.assert_close(out["advantage_target"], adv_target.mean())
-        torch.testing.assert_close(out["beta"], beta.mean())
-    assert outs[0]["loss_actor"] != outs[1]["loss_actor"]  # the target critics did differ
-
-
-def test_improvement_needs_the_source_critic_and_one_source():
-    with pytest.raises(ValueError, match="improvement.*own critic"):
-        known_loss(torch.ones(ACT), advantage="improvement")
-    with pytest.raises(ValueError, match="supports one source"):
-        APTLoss(
-            small_actor(0),
-            small_critic(1),
-            [small_actor(2), small_actor(3)],
-            advantage="improvement",
-            source_qvalue_network=[small_critic(4), small_critic(5)],
-        )
-
-
 @pytest.mark.parametrize("offset, above_one", [(150.0, True), (-150.0, False)])
 def test_worth_beta_is_above_one_exactly_where_the_source_is_worth_more(
     mode_actions, offset, above_one
@@ -452,12 +415,11 @@ def two_source_loss(w: torch.Tensor, **options) -> APTLoss:
     return loss
 
 
-@pytest.mark.parametrize("choice", ["all", "cup"])
-def test_two_sources_against_known_critic(mode_actions, choice):
+def test_two_sources_against_known_critic(mode_actions):
     """Each source's beta_i = exp(mean Q(a_mu_i) - Q(a_pi)) ("q" form); the transfer term is
-    sum_i beta_i * J2_i ("all") or, per state, only the best positive gap's ("cup")."""
+    sum_i beta_i * J2_i."""
     w = torch.tensor([0.7, -1.3])
-    loss = two_source_loss(w, advantage="q", source_choice=choice, beta_reduction="sample")
+    loss = two_source_loss(w, advantage="q", beta_reduction="sample")
     batch = random_batch(64)
     out = loss(batch.clone())
     obs = batch["observation"]
@@ -469,9 +431,6 @@ def test_two_sources_against_known_critic(mode_actions, choice):
     a_pi = mode(loss.actor_network_params)
     gaps = torch.stack([(mode(loss.source_params(i)) - a_pi) @ w for i in range(2)])  # [2, B]
     betas = gaps.exp()
-    if choice == "cup":
-        best = gaps.argmax(0)
-        betas = betas * (torch.nn.functional.one_hot(best, 2).T.bool() & (gaps > 0))
     assert 0 < int((gaps[0] > gaps[1]).sum()) < 64  # each source is the better one somewhere
     for i in range(2):
         torch.testing.assert_close(out[f"beta{i}"], betas[i].mean())
@@ -481,14 +440,6 @@ def test_two_sources_against_known_critic(mode_actions, choice):
     dist = loss.actor_network.get_dist(batch.clone())
     j2 = torch.stack([-tanh_normal_log_prob(dist, mode(loss.source_params(i))) for i in range(2)])
     torch.testing.assert_close(out["loss_transfer"], (betas * j2).sum(0).mean())
-
-
-def test_critic_guided_choice_picks_the_best_positive_source():
-    from aptrl_torchrl.objectives.functional import critic_guided_choice
-
-    gap = torch.tensor([[1.0, -1.0, 2.0, -0.5], [3.0, -2.0, 1.0, -0.1]])
-    expected = torch.tensor([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, 0.0]])
-    torch.testing.assert_close(critic_guided_choice(gap), expected)
 
 
 def own_two_source_loss(seed: int = 0, **options) -> APTLoss:

@@ -19,11 +19,11 @@ def draws(seed: int, sources: int | None = None) -> Draws:
     return Draws(action, torch.randn(*lead, generator=g), loc, scale)
 
 
-def terms(options, mu: Draws, q_mu: torch.Tensor, q_own: torch.Tensor, started: bool = True):
+def terms(options, mu: Draws, q_mu: torch.Tensor, q_own: torch.Tensor):
     pi, q_pi = draws(0), torch.randn(K, B, generator=torch.Generator().manual_seed(1))
     alpha = torch.full((K, 1), 0.2)
     box = torch.zeros(A), torch.ones(A)
-    update = SourceUpdate(sync=True, own_critic=True, started=started)
+    update = SourceUpdate(sync=True, own_critic=True)
     return transfer_terms(options, update, alpha, pi, q_pi, mu, q_mu, q_own, *box, value_scale=0.01)
 
 
@@ -51,10 +51,8 @@ def test_two_sources_are_the_sum_of_each_alone(advantage, j2):
     assert not torch.allclose(both["beta"][0], both["beta"][1])  # the sources differ
 
 
-def test_the_source_update_waits_for_its_gate_and_beta_grad_needs_its_draws():
+def test_beta_grad_needs_its_draws():
     mu = draws(2, sources=1)
     q = torch.randn(1, K, B)
-    closed = terms(F.TransferOptions(advantage="worth"), mu, q, q, started=False)
-    assert closed["loss_source_actor"].abs().max() == 0
     with pytest.raises(ValueError, match="redraw"):
         terms(F.TransferOptions(beta_grad=True), mu, q, q)

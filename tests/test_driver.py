@@ -17,6 +17,7 @@ from helpers import untrained_halfcheetah_checkpoint
 from test_scripts import read_metrics
 
 from aptrl_torchrl import load_source, make_env
+from aptrl_torchrl.actor_choice import EpisodeLedger
 from aptrl_torchrl.run import (
     CollectSettings,
     Driver,
@@ -30,7 +31,7 @@ from aptrl_torchrl.run import (
     build_sac_loss,
     make_updater,
 )
-from aptrl_torchrl.run.episodes import EpisodeLedger
+from aptrl_torchrl.run.settings import ChoiceSettings
 
 TASK = "halfcheetah/damping/T1"
 SAC = SACSettings(hidden=(32, 32))
@@ -273,28 +274,29 @@ def test_runs_train_on_cuda(tmp_path, fast):
     assert all(torch.isfinite(torch.tensor(r.rows[-1]["eval_return"])) for r in results)
 
 
+WORTH = ChoiceSettings(rule="worth")
+
+
 def worth_run(folder: Path, source: Path, **collect) -> Run:
     """An APT-RL run that chooses its behaviour and deployed policy by worth."""
     env = make_env(TASK, seed=0)
     torch.manual_seed(0)
     loss, actor = build_apt_loss(env, source, SAC)
-    run_settings = replace(
-        settings(0, total_frames=150, behaviour="worth", **collect), deploy="worth"
-    )
+    run_settings = replace(settings(0, total_frames=150, **collect), choice=WORTH)
     return Run(run_settings, folder, loss, actor, env=env, source_actor=loss.source_actor_network)
 
 
 @pytest.mark.parametrize("fast", [True, False])
 def test_the_actor_worth_more_acts_from_the_start_of_an_episode(tmp_path, fast):
-    """`collector.behaviour="worth"`: at an episode's start the source acts if A_S - A_T > 0;
-    the choice holds until the next episode starts."""
+    """`WorthChoice`: at an episode's start the source acts if A_S - A_T > 0; the choice
+    holds until the next episode starts."""
     run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
     updater = make_updater([run], fast)
     run.frames = 1000  # after the warm-up
     state = run.env.reset().unsqueeze(0)
 
     def acts_as_source(is_init: bool, worth: float) -> bool:
-        run.source_worths = [worth]
+        run.choice.worths = [worth]
         state["is_init"] = torch.full_like(state["done"], is_init)
         action = updater.act(state.clone())["action"]
         return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
@@ -303,102 +305,7 @@ def test_the_actor_worth_more_acts_from_the_start_of_an_episode(tmp_path, fast):
     assert acts_as_source(False, -1.0)  # the episode goes on with the source
     assert not acts_as_source(True, -1.0)
     assert not acts_as_source(False, 1.0)
-    assert run.acted == {"frames": 4, "source": 2}
-
-
-@pytest.mark.parametrize("fast", [True, False])
-def test_a_guarded_source_acts_only_while_it_earns_at_least_the_target_actor(tmp_path, fast):
-    """`collector.behaviour="guarded"`: A_S - A_T > 0 is not enough; the source's measured
-    reward per step must also be at least the target actor's (before it acted: the random
-    warm-up's)."""
-    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
-    run.settings = replace(run.settings, collect=replace(run.settings.collect, behaviour="guarded"))
-    updater = make_updater([run], fast)
-    run.frames = 1000  # after the warm-up
-    state = run.env.reset().unsqueeze(0)
-    state["is_init"] = torch.ones_like(state["done"])
-    run.source_worths = [1.0]  # the critics rate the source higher throughout
-
-    def acts_as_source(source_rate: float, other: str, other_rate: float) -> bool:
-        for actor in run.ledger.actors:
-            run.ledger.rewards[actor].clear()
-        run.ledger.rewards["source"].extend([source_rate] * 10)
-        run.ledger.rewards[other].extend([other_rate] * 10)
-        action = updater.act(state.clone())["action"]
-        return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
-
-    assert acts_as_source(1.0, "random", 0.5)
-    assert not acts_as_source(-3.0, "random", -0.3)  # the critic alone would let it act
-    assert not acts_as_source(1.0, "target", 2.0)
-    assert acts_as_source(2.0, "target", 2.0)
-
-
-@pytest.mark.parametrize("fast", [True, False])
-def test_a_stale_deployed_source_plays_one_episode_with_a_fresh_window(tmp_path, fast):
-    """`deploy_refresh_frames`: the critics would have the target actor act, but the deployed
-    source (by its old reward window) has not acted for that many frames: it plays the
-    episode, its old window is dropped, and the episode's choice holds to its end. A source
-    that is not deployed, or acted lately, is left alone."""
-    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
-    run.settings = replace(run.settings, deploy="returns", deploy_refresh_frames=100)
-    updater = make_updater([run], fast)
-    run.frames = 1000  # after the warm-up
-    state = run.env.reset().unsqueeze(0)
-    run.source_worths = [-1.0]  # the critics rate the target actor higher
-
-    def acts_as_source(is_init: bool) -> bool:
-        state["is_init"] = torch.full_like(state["done"], is_init)
-        action = updater.act(state.clone())["action"]
-        return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
-
-    ledger = run.ledger
-    ledger.rewards["source"].extend([2.0] * 10)  # the deployed source's old window
-    ledger.rewards["target"].extend([1.0] * 10)
-    ledger.frames, ledger.last_frame = 150, {"source": 60, "target": 150}
-    assert not acts_as_source(True)  # 90 frames since the source acted: not yet stale
-    ledger.frames = 160
-    assert acts_as_source(True) and run.refreshes == 1
-    assert len(ledger.rewards["source"]) == 0  # its rate will be of the current weights
-    assert acts_as_source(False)  # the refresh episode goes on with the source
-    ledger.rewards["source"].extend([0.5] * 10)  # it earned less than the target: not deployed
-    ledger.frames = 400
-    assert not acts_as_source(True) and run.refreshes == 1
-    assert run.evaluate(torch.tensor([1.0]), torch.tensor([2.0]))["source_refreshes"] == 1
-    with pytest.raises(ValueError, match="deploy_refresh_frames"):
-        replace(run.settings, deploy="worth")
-
-
-@pytest.mark.parametrize("fast", [True, False])
-def test_by_returns_the_actor_of_the_larger_last_return_acts_and_a_stale_one_refreshes(
-    tmp_path, fast
-):
-    """`collector.behaviour="returns"`: the critics play no part; the source acts while its
-    last whole training episode returned at least the target actor's (or one has none), and
-    the actor that has not acted for `refresh_frames` frames plays the episode instead."""
-    run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
-    collect = replace(run.settings.collect, behaviour="returns", refresh_frames=100)
-    run.settings = replace(run.settings, collect=collect, deploy="returns")
-    updater = make_updater([run], fast)
-    run.frames = 1000  # after the warm-up
-    state = run.env.reset().unsqueeze(0)
-    state["is_init"] = torch.ones_like(state["done"])
-    run.source_worths = [5.0]  # the critics would have the source act throughout
-
-    def acts_as_source(source: float, target: float, since: dict[str, int]) -> bool:
-        ledger = run.ledger
-        ledger.returns = {"source": source, "target": target}
-        ledger.frames, ledger.last_frame = 1000, {a: 1000 - n for a, n in since.items()}
-        action = updater.act(state.clone())["action"]
-        return bool((action - 0.5).abs().max() < 0.05)  # the constant source's action
-
-    assert acts_as_source(900.0, 300.0, {"source": 0, "target": 50})
-    assert not acts_as_source(200.0, 300.0, {"source": 50, "target": 0})
-    assert run.refreshes == 0
-    assert not acts_as_source(900.0, 300.0, {"source": 0, "target": 100})  # a stale target
-    assert acts_as_source(200.0, 300.0, {"source": 150, "target": 0})  # a stale source
-    assert run.refreshes == 2 and len(run.ledger.rewards["source"]) == 0
-    assert acts_as_source(math.nan, 300.0, {"source": 0, "target": 0})  # no return yet
-    assert run.evaluate(torch.tensor([1.0]), torch.tensor([2.0]))["refreshes"] == 2
+    assert run.choice.acted == {"frames": 4, "source": 2}
 
 
 @pytest.mark.parametrize("fast", [True, False])
@@ -429,7 +336,7 @@ def test_each_sources_warm_up_block_starts_from_a_reset(tmp_path, fast):
     assert frames["next", "episode_reward"][50] == frames["next", "reward"][50]
     assert not torch.equal(frames["next", "observation"][49], frames["observation"][50])
     assert not sac.buffer.storage._storage[:150]["next", "truncated"].any()
-    assert run.ledger.last_return("source") == pytest.approx(
+    assert run.choice.ledger.last_return("source") == pytest.approx(
         frames["next", "reward"][:50].sum().item(), rel=1e-5
     )
 
@@ -442,7 +349,7 @@ def test_of_several_sources_the_one_of_largest_beta_acts_if_worth_more(tmp_path,
     env = make_env(TASK, seed=0)
     torch.manual_seed(0)
     loss, actor = build_apt_loss(env, sources, SAC)
-    run_settings = replace(settings(0, total_frames=150, behaviour="worth"), deploy="worth")
+    run_settings = replace(settings(0, total_frames=150), choice=WORTH)
     run = Run(run_settings, tmp_path / "run", loss, actor, env=env, source_actor=loss.source_actors)
     updater = make_updater([run], fast)
     run.frames = 1000  # after the warm-up
@@ -450,22 +357,32 @@ def test_of_several_sources_the_one_of_largest_beta_acts_if_worth_more(tmp_path,
     state["is_init"] = torch.ones_like(state["done"])
 
     def action(worths, betas) -> torch.Tensor:
-        run.source_worths, run.source_betas = worths, betas
+        run.choice.worths, run.choice.betas = worths, betas
         return updater.act(state.clone())["action"]
 
     assert (action([3.0, 1.0], [0.0, 2.0]) + 0.5).abs().max() < 0.05  # source 1 acts
     assert (action([1.0, 3.0], [2.0, 0.5]) - 0.5).abs().max() < 0.05  # source 0 acts
     target = action([3.0, -1.0], [0.0, 2.0])  # source 1's worth is below the target actor's
-    assert (target + 0.5).abs().max() > 0.05 and run.acting_name == "target"
+    assert (target + 0.5).abs().max() > 0.05 and run.choice.acting == "target"
 
 
-def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
-    """`deploy="worth"`: eval_return and the checkpoint are the source's while A_S - A_T > 0
-    (and before any update), the target actor's otherwise; both returns are logged."""
+def test_the_deployed_policy_is_the_source_while_it_earns_more(tmp_path):
+    """`WorthChoice`: eval_return and the checkpoint are the source's while its recent
+    training frames earned at least the target actor's reward per step (before the target
+    actor acted, the random warm-up's; before any frame, the source's); both returns are
+    logged."""
     run = worth_run(tmp_path / "run", constant_source(tmp_path / "source.pt"))
     target, source = torch.tensor([1.0, 3.0]), torch.tensor([10.0, 30.0])
-    for worth, deployed in ((None, source), (0.5, source), (-0.5, target)):
-        run.source_worths = None if worth is None else [worth]
+    cases = (
+        ({}, source),
+        ({"source": -5.0, "random": -0.1}, target),
+        ({"source": 5.0, "random": -0.1}, source),
+        ({"source": 5.0, "random": -0.1, "target": 7.0}, target),  # target's frames count first
+    )
+    for rewards, deployed in cases:
+        run.choice.ledger = EpisodeLedger()
+        for actor, reward in rewards.items():
+            run.choice.ledger.rewards[actor].append(reward)
         row = run.evaluate(target, source)
         assert row["eval_return"] == deployed.mean().item()
         assert (row["target_eval_return"], row["source_eval_return"]) == (2.0, 20.0)
@@ -477,84 +394,10 @@ def test_the_deployed_policy_is_the_actor_worth_more(tmp_path):
         expected = run.source_actor if deployed is source else run.actor
         with torch.no_grad():
             torch.testing.assert_close(saved.module[0](obs), expected.module[0](obs))
-    run.settings = replace(run.settings, deploy="returns")  # by the training frames' rewards
-    for rewards, deployed in (([], source), ([-5.0, -0.1], target), ([5.0, -0.1], source)):
-        run.ledger = EpisodeLedger()
-        for actor, reward in zip(("source", "random"), rewards, strict=False):
-            run.ledger.rewards[actor].append(reward)
-        assert run.evaluate(target, source)["eval_return"] == deployed.mean().item()
-    run.settings = replace(run.settings, deploy="episodes")  # by whole training episodes
-    cases = (({}, source), ({"target": 50.0}, target), ({"source": 40.0, "target": 50.0}, target))
-    cases += (({"source": 60.0, "target": 50.0}, source),)
-    for returns, deployed in cases:
-        run.ledger = EpisodeLedger()
-        run.ledger.returns = dict(returns)
-        run.ledger.rewards["source"].append(-100.0)  # rates per step play no part
-        assert run.evaluate(target, source)["eval_return"] == deployed.mean().item()
-    with pytest.raises(ValueError, match="no source actor"):
-        sac_run(tmp_path / "sac", 0, behaviour="worth")
-
-
-def init_target_run(folder: Path, source: Path, init_target: str) -> Run:
-    """An APT-RL run whose target actor starts by `init_target`, with learning rates so small
-    that its first update round leaves the weights where they start."""
     env = make_env(TASK, seed=0)
-    torch.manual_seed(0)
-    loss, actor = build_apt_loss(env, source, SAC)
-    tiny = OptimSettings(lr=1e-12, alpha_lr=1e-12, batch_size=16, buffer_size=10_000)
-    run_settings = replace(
-        settings(0, total_frames=150, source_frames=50), optim=tiny, init_target=init_target
-    )
-    return Run(run_settings, folder, loss, actor, env=env, source_actor=loss.source_actor_network)
-
-
-@pytest.mark.parametrize("fast", [True, False])
-def test_the_target_actor_and_critic_start_as_the_sources(tmp_path, fast):
-    """`init_target="source"`: at the first update the target actor holds the source actor's
-    weights and the target critic (and its delayed copy) the source's own critic's."""
-    source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt", hidden=SAC.hidden)
-    scratch = init_target_run(tmp_path / "scratch", source, "scratch")
-    run = init_target_run(tmp_path / "run", source, "source")
-    assert (scratch.target_from_source, run.target_from_source) == (None, None)
-    result = Driver([make_updater([run], fast)], progress_bar=False).train()[0]
-    loss = run.loss
-    for target, own in (
-        (loss.actor_network_params, loss.source_actor_network_params),
-        (loss.qvalue_network_params, loss.source_qvalue_network_params),
-        (loss.target_qvalue_network_params, loss.target_source_qvalue_network_params),
-    ):
-        for key, value in target.items(True, True):
-            torch.testing.assert_close(value.data, own.get(key).data, atol=1e-6, rtol=0)
-    fresh, its_source = (  # a scratch target differs from its source
-        scratch.loss.actor_network_params,
-        scratch.loss.source_actor_network_params,
-    )
-    differs = fresh.apply(lambda x, y: (x - y).abs().max(), its_source)
-    assert max(v.item() for v in differs.values(True, True)) > 0.01
-    assert result.summary["target_from_source"] is True
-
-
-def test_an_adversarial_source_is_not_copied_into_the_target_actor(tmp_path):
-    """`init_target="guarded"`: the copy is made only where the source's warm-up frames earned
-    at least the random frames' reward per step; unmatched widths are refused."""
-    source = constant_source(tmp_path / "source.pt")  # 16x16, the target actor's widths below
-    env = make_env(TASK, seed=0)
-    loss, actor = build_apt_loss(env, source, SACSettings(hidden=(16, 16)))
-    guarded = replace(settings(0), init_target="guarded")
-    source_actor = loss.source_actor_network
-    run = Run(guarded, tmp_path / "run", loss, actor, env=env, source_actor=source_actor)
-    for source_reward, copied in ((-1.0, False), (0.5, True)):
-        run.ledger = EpisodeLedger()
-        run.ledger.rewards["source"].append(source_reward)
-        run.ledger.rewards["random"].append(0.0)
-        assert run.starts_from_source() is copied
-        assert run.target_from_source is copied
-    loss, actor = build_apt_loss(env, source, SAC)  # 32x32 target, 16x16 source
-    with pytest.raises(ValueError, match=r"model.hidden=\[16, 16\]"):
-        Run(guarded, tmp_path / "w", loss, actor, env=env, source_actor=loss.source_actor_network)
+    sac_loss, sac_actor = build_sac_loss(env, SAC)
     with pytest.raises(ValueError, match="no source actor"):
-        sac_loss, sac_actor = build_sac_loss(env, SAC)
-        Run(guarded, tmp_path / "sac", sac_loss, sac_actor, env=env)
+        Run(replace(settings(0), choice=WORTH), tmp_path / "sac", sac_loss, sac_actor, env=env)
 
 
 # a 200-frame warm-up acted by the sources, in probes of 50 frames, then 50 frames after it
@@ -603,21 +446,21 @@ def test_with_probes_the_best_source_plays_the_rest_of_the_warm_up(tmp_path, fas
     truncated = frames["next", "truncated"].reshape(-1)
     assert truncated.nonzero().reshape(-1).tolist() == [49, 99, 199]
     assert frames["is_init"].reshape(-1).nonzero().reshape(-1).tolist() == [0, 50, 100, 200]
-    assert run.ledger.best_source() == 1
+    assert run.choice.ledger.best_source() == 1
 
 
 @pytest.mark.parametrize("fast", [True, False])
 def test_the_probes_choice_survives_a_resume(tmp_path, fast):
-    """The source chosen after the probes is `run.warmup_actor`, saved with the run: a run
-    reloaded after the probes goes on with it, whatever the ledger's rates say by then."""
+    """The source chosen after the probes is `WarmupSchedule.after_probes`, saved with the
+    run: a run reloaded after the probes goes on with it, whatever the ledger says by then."""
     run = probe_run(
         tmp_path,
         (-0.5, 0.5),
         **PROBES_OF_50,
     )
-    run.warmup_actor = 1
+    run.choice.warmup.after_probes = 1
     state = run.state_dict()
-    run.warmup_actor = 0
+    run.choice.warmup.after_probes = 0
     run.load_state_dict(state)
     updater = make_updater([run], fast)
     run.frames = 150  # after the probes, within the warm-up
@@ -641,16 +484,14 @@ def test_probes_that_do_not_fit_do_not_run_and_say_so(tmp_path):
     random already) the option has nothing to do, and nothing is said."""
     too_long = PROBES_OF_50 | {"source_probe_frames": 100}
     with pytest.warns(UserWarning, match="2 warm-up probes of 100 frames do not fit"):
-        updater = make_updater([probe_run(tmp_path, (0.5,), **too_long, random_probe=True)], False)
-    assert updater.source_probe is None
-    assert [updater._warmup_block(frame) for frame in (0, 199)] == [0, 0]  # the source's
+        run = probe_run(tmp_path, (0.5,), **too_long, random_probe=True)
+    assert run.choice.warmup.probe_frames is None
+    assert [run.choice.warmup.block(frame) for frame in (0, 199)] == [0, 0]  # the source's
     all_random = too_long | {"source_frames": 0}
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        updater = make_updater(
-            [probe_run(tmp_path, (0.5,), **all_random, random_probe=True)], False
-        )
-    assert updater.source_probe is None
+        run = probe_run(tmp_path, (0.5,), **all_random, random_probe=True)
+    assert run.choice.warmup.probe_frames is None
 
 
 @pytest.mark.parametrize("fast", [True, False])
@@ -673,14 +514,15 @@ def test_a_random_probe_measures_one_source_and_plays_the_rest_if_it_earns_more(
     source_won = rewards[:50].mean() >= rewards[50:100].mean()
     rest_is_source = bool((actions[100:200] - 0.5).abs().max() < 0.05)
     assert rest_is_source == bool(source_won)
-    assert run.warmup_actor == (0 if source_won else 1)
+    assert run.choice.warmup.after_probes == (0 if source_won else 1)
     assert frames["is_init"].reshape(-1).nonzero().reshape(-1).tolist() == [0, 50, 100, 200]
-    assert math.isfinite(run.ledger.source_rate_gap(0))  # measured against the random frames
+    assert math.isfinite(run.choice.ledger.source_rate_gap(0))  # measured against the random frames
 
 
 def test_the_best_candidate_is_random_actions_where_they_earned_more(tmp_path):
-    """`_best_candidate`: with `random_probe` the random actions (candidate S) win where their
-    probe earned more per step than every source's; without it the best source does."""
+    """`WarmupSchedule._best_candidate`: with `random_probe` the random actions (candidate S)
+    win where their probe earned more per step than every source's; without it the best
+    source does."""
     run = probe_run(
         tmp_path,
         (-0.5, 0.5),
@@ -690,13 +532,13 @@ def test_the_best_candidate_is_random_actions_where_they_earned_more(tmp_path):
         source_probe_frames=50,
         random_probe=True,
     )
-    updater = make_updater([run])
+    ledger, warmup = run.choice.ledger, run.choice.warmup
     for actor_name, rate in (("source", -2.0), ("source1", 1.0), ("random", 3.0)):
-        run.ledger.rewards[actor_name].extend([rate] * 50)
-    assert updater._best_candidate(run) == 2  # random actions
-    run.ledger.rewards["random"].clear()
-    run.ledger.rewards["random"].extend([0.5] * 50)
-    assert updater._best_candidate(run) == 1  # the better source
+        ledger.rewards[actor_name].extend([rate] * 50)
+    assert warmup._best_candidate(ledger) == 2  # random actions
+    ledger.rewards["random"].clear()
+    ledger.rewards["random"].extend([0.5] * 50)
+    assert warmup._best_candidate(ledger) == 1  # the better source
     with pytest.raises(ValueError, match="random_probe needs source_probe_frames"):
         CollectSettings(1000, 50, init_random_frames=500, random_probe=True)
 

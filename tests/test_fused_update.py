@@ -126,8 +126,7 @@ OPTIONS = [
     {"advantage": "authors"},
     {"advantage": "worth"},
     {"advantage": "worth", "beta_reduction": "sample"},
-    {"advantage": "improvement"},
-    {"advantage": "improvement", "beta_reduction": "sample", "return_guard": True},
+    {"advantage": "worth", "beta_reduction": "sample", "return_guard": True},
     {"j2": "bce"},
     {"beta_grad": True},
     {"beta_grad": True, "source_critic": "shared", "advantage": "q"},
@@ -140,7 +139,6 @@ OPTIONS = [
     {"sync_source": False},
     {"beta_max": 1.01},
     {"beta_max": 1.01, "beta_grad": True},
-    {"source_update_start": 5},  # J1(psi) still off: zero loss and no gradient
     {"source_hidden": (8, 8, 8)},  # a source checkpoint with other widths than the target
     {"source_hidden": (8, 8, 8), "source_critic": "shared"},
     {"min_alpha": 0.6, "max_alpha": 0.9},  # log alpha starts at -0.7: clamped up
@@ -178,7 +176,6 @@ def test_fused_equals_apt_loss(options):
 
 MULTI_SOURCE_OPTIONS = [
     {},
-    {"source_choice": "cup"},
     {"advantage": "worth", "return_guard": True},
     {"source_critic": "shared"},
     AUTHORS,
@@ -295,7 +292,7 @@ def test_a_sequential_step_is_the_eager_sequential_step(source_alpha):
 
     eager_loss.forward = forward_recording
     gradient_step(eager_loss, batch, optimizer, None)
-    assert len(stages) == 4 and int(eager_loss.num_updates) == 1
+    assert len(stages) == 4
     fused = FusedUpdate([fused_loss], lr=1e-3, alpha_lr=1e-3)
     fused.step(batch.unsqueeze(0), noise=[[d.unsqueeze(0) for d in s] for s in stages])
     fused.write_back()
@@ -532,6 +529,6 @@ def test_compiled_steps_are_the_eager_steps_without_recompiling():
         dynamo_log.removeHandler(log)
         torch._logging.set_logs()
     assert not [m for m in log.messages if "Recompiling" in m], log.messages
-    assert updates[1]._draw_counts == {True: 4}  # bootstrap, a_pi, a_mu, the source's bootstrap
+    assert updates[1]._draw_count == 4  # bootstrap, a_pi, a_mu, the source's bootstrap
     for a, b in zip(updates[0].parameters(), updates[1].parameters(), strict=True):
         torch.testing.assert_close(a, b, atol=TOL, rtol=TOL)

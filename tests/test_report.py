@@ -296,41 +296,38 @@ def test_the_similarity_claims_compare_one_kind_of_target():
 
 def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     """`describe_apt` reads one `apt` run's config: the scripts' null source frames are half
-    of the warm-up, a target actor started from the source is named, and so are the rate
-    reference where the config sets it and the probes where they run (several candidates)."""
+    of the warm-up, the actor choice is named (a config from before the choice component by
+    its behaviour and deployment), and so are the floor and the probes where they run
+    (several candidates)."""
     from aptrl_torchrl.analysis.report import describe_apt
 
     run = tmp_path / "halfcheetah" / "damping" / "T1" / "apt" / "seed0"
     run.mkdir(parents=True)
-    (run / "config.yaml").write_text(
-        "loss: {advantage: worth, return_guard: true}\n"
-        "collector: {source_frames: null, init_random_frames: 2000, behaviour: worth}\n"
-        "deploy: returns\ninit_target: guarded\n"
+    config = run / "config.yaml"
+    config.write_text(
+        "loss: {advantage: worth, return_guard: true, source_critic: own}\n"
+        "collector: {source_frames: null, init_random_frames: 2000}\n"
+        "choice: {rule: evidence}\n"
     )
     text = describe_apt(tmp_path)
-    assert "advantage `worth`, return guard" in text
+    assert "advantage `worth`, return guard, source critic `own`" in text
     assert "1000 source-acted warm-up frames" in text
-    assert text.endswith("target actor from the source (`guarded`)")
-    config = run / "config.yaml"
+    assert text.endswith("choice `evidence`")
     config.write_text(config.read_text() + "source_floor: true\n")
-    assert describe_apt(tmp_path).endswith("(`guarded`), source floor (critic `best`)")
-    config.write_text(config.read_text() + "source_floor_critic: trained\n")
-    assert describe_apt(tmp_path).endswith("source floor (critic `trained`)")
+    assert describe_apt(tmp_path).endswith("choice `evidence`, source floor")
     assert "temperature" not in describe_apt(tmp_path)
     config.write_text(config.read_text().replace("return_guard: true", "source_alpha: own"))
     assert "critic `own`, the source's own temperature, 1000 source-acted" in describe_apt(tmp_path)
-    assert "probes" not in describe_apt(tmp_path) and "rate reference" not in describe_apt(tmp_path)
+    assert "probes" not in describe_apt(tmp_path)
     config.write_text(
-        config.read_text().replace("behaviour: worth", "behaviour: worth, source_probe_frames: 250")
-        + "rate_reference: sources\n"
+        config.read_text().replace(
+            "init_random_frames: 2000", "init_random_frames: 2000, source_probe_frames: 250"
+        )
     )
-    text = describe_apt(tmp_path)
-    assert "probes" not in text  # one source and no random probe: no probe runs
-    assert text.endswith("source floor (critic `trained`), rate reference `sources`")
+    assert "probes" not in describe_apt(tmp_path)  # one source and no random probe: none run
     config.write_text(config.read_text() + "source: [a.pt, b.pt]\n")
     text = describe_apt(tmp_path)
     assert "1000 source-acted warm-up frames (250-frame probes per source, then the best)" in text
-    assert text.endswith("source floor (critic `trained`), rate reference `sources`")
     config.write_text(
         config.read_text().replace(
             "source_probe_frames: 250", "source_probe_frames: 250, random_probe: true"
@@ -339,6 +336,11 @@ def test_the_report_says_how_the_apt_cells_ran(tmp_path):
     assert "probes per source and random actions, then" in describe_apt(tmp_path)
     config.write_text(config.read_text().replace("source: [a.pt, b.pt]", "source: a.pt"))
     assert "probes per source and random actions, then" in describe_apt(tmp_path)
+    config.write_text(  # a run of a commit before the choice component
+        "loss: {advantage: soft}\ncollector: {source_frames: 0, init_random_frames: 2000, "
+        "behaviour: worth}\ndeploy: returns\n"
+    )
+    assert describe_apt(tmp_path).endswith("behaviour `worth`, deployed `returns`")
 
 
 def test_the_multi_source_section_compares_with_the_better_single_source(tmp_path):

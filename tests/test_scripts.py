@@ -162,7 +162,7 @@ def test_loss_options_reach_the_loss(sources, options, expected):
         assert getattr(loss, key, getattr(loss.transfer, key, None)) == value, key
 
 
-@pytest.mark.parametrize("options", [[], ["fast=false", "loss.source_choice=cup"]])
+@pytest.mark.parametrize("options", [[], ["fast=false", "choice.rule=evidence"]])
 def test_apt_with_two_sources_logs_each_source(sources, tmp_path, options):
     """source=[a,b] of two other checkpoints (in process): each source's eval return (at
     frame 0 the checkpoint's own, evaluated here) and beta in metrics.csv, in both update
@@ -346,7 +346,7 @@ def test_a_results_folder_can_be_given_as_the_first_argument(tmp_path):
         ("apt", [], 2000),  # all of apt.py's 2000 warm-up frames
         ("apt", ["collector.init_random_frames=500"], 500),
         ("apt", ["collector.source_frames=null"], 1000),  # their first half
-        ("apt", ["preset=design19_default", "collector.init_random_frames=500"], 250),
+        ("apt", ["collector.source_frames=null", "collector.init_random_frames=500"], 250),
         ("apt", ["collector.source_frames=0"], 0),
         ("apt", ["preset=authors"], 0),  # their code warms up at random
         ("sac", [], 0),

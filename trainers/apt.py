@@ -1,7 +1,6 @@
 """APT-RL on a target task: `python trainers/apt.py task=halfcheetah/damping/T2 loss.beta=1.0`.
 
-Several sources: `source=[a.pt,b.pt]`, each with its own critic and beta_i (`APTLoss`);
-`loss.source_choice=cup` keeps, at each state, only the source worth most.
+Several sources: `source=[a.pt,b.pt]`, each with its own critic and beta_i (`APTLoss`).
 
 With `tau.mode=live` (default) every APT-RL run has a scratch-SAC sibling run (`<run>/scratch`)
 in the same driver, and tau is computed from the two runs' metrics at each evaluation; with

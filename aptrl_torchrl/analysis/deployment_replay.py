@@ -1,7 +1,7 @@
 """Deployment rules replayed on an APT-RL run's logged evaluations.
 
-Which actor a run deploys (`RunSettings.deploy`) changes what it evaluates as `eval_return`
-and saves, never what it trains on (`deploy_refresh_frames` aside), and every evaluation row
+Which actor a run deploys (`ActorChoice.deployed`) changes what it evaluates as `eval_return`
+and saves, never what it trains on, and every evaluation row
 logs both actors' returns (`target_eval_return`, `source_eval_return`) and the last whole
 training episode's return of each (`train_return_source`, `train_return_target`). So a rule
 that reads only those can be replayed exactly on finished runs (docs/design.md section 22).

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
-from omegaconf import OmegaConf
 
+from aptrl_torchrl.actor_choice import probed_candidates
 from aptrl_torchrl.analysis.authors_logs import authors_log_section
 from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
@@ -34,8 +34,6 @@ from aptrl_torchrl.analysis.statistics import (
     performance_profiles,
 )
 from aptrl_torchrl.checkpoint import read_checkpoint, resolve_source
-from aptrl_torchrl.run.saved_config import source_frames, with_options_before
-from aptrl_torchrl.run.settings import probed_candidates
 
 MIN_SEEDS_FOR_CI = 5
 MAIN = ["sac", "apt", "apt_authors", "finetune", "zeroshot"]
@@ -214,32 +212,34 @@ def seeds_note(folder: Path) -> list[str]:
 
 def describe_apt(folder: Path) -> str:
     """How the `apt` cells ran, from one run's `config.yaml`: the advantage form, the warm-up
-    (source-acted frames, probes), who acted and what was deployed, the source's temperature
-    where it is its own, the source floor and the critic it keeps, and the rate reference (keys
-    a run of an older default lacks are read as it ran, `with_options_before`)."""
+    (source-acted frames, probes), the actor choice, the source's temperature where it is its
+    own, and the source floor. The keys a config names are described; a finished cell is
+    reproduced at the commit it records (results/README.md)."""
     configs = sorted(folder.glob("*/*/*/apt/seed*/config.yaml"))
     if not configs:
         return "none ran"
-    cfg = with_options_before(yaml.safe_load(configs[0].read_text()))
-    loss, collector = cfg.loss, cfg.collector
-    guard = ", return guard" if loss.return_guard else ""
-    temperature = ", the source's own temperature" if loss.source_alpha == "own" else ""
-    frames, probes = source_frames(collector), collector.source_probe_frames
-    sources = len(cfg.source) if OmegaConf.is_list(cfg.get("source")) else 1
-    probed = "source" + (" and random actions" if collector.random_probe else "")
+    cfg = yaml.safe_load(configs[0].read_text())
+    loss, collector = cfg.get("loss", {}), cfg.get("collector", {})
+    guard = ", return guard" if loss.get("return_guard") else ""
+    temperature = ", the source's own temperature" if loss.get("source_alpha") == "own" else ""
+    frames = collector.get("source_frames", 0)
+    frames = collector.get("init_random_frames", 0) // 2 if frames is None else int(frames)
+    probes, random_probe = collector.get("source_probe_frames"), collector.get("random_probe")
+    sources = len(cfg["source"]) if isinstance(cfg.get("source"), list) else 1
+    probed = "source" + (" and random actions" if random_probe else "")
     warmup = f"{frames} source-acted warm-up frames" + (
         f" ({probes}-frame probes per {probed}, then the best)"
-        if probed_candidates(sources, frames, probes, collector.random_probe)
+        if probed_candidates(sources, frames, probes, bool(random_probe))
         else ""
     )
-    init = cfg.init_target
+    if "choice" in cfg:
+        choice = f"choice `{cfg['choice']['rule']}`"
+    else:  # a config of a commit before the choice component
+        choice = f"behaviour `{collector.get('behaviour')}`, deployed `{cfg.get('deploy')}`"
     return (
-        f"advantage `{loss.get('advantage', 'soft')}`{guard}, source critic "
-        f"`{loss.get('source_critic', 'own')}`{temperature}, {warmup}, "
-        f"behaviour `{collector.behaviour}`, deployed `{cfg.deploy}`"
-        + ("" if init == "scratch" else f", target actor from the source (`{init}`)")
-        + (f", source floor (critic `{cfg.source_floor_critic}`)" if cfg.source_floor else "")
-        + ("" if cfg.rate_reference == "none" else f", rate reference `{cfg.rate_reference}`")
+        f"advantage `{loss.get('advantage')}`{guard}, source critic "
+        f"`{loss.get('source_critic')}`{temperature}, {warmup}, {choice}"
+        + (", source floor" if cfg.get("source_floor") else "")
     )
 
 

@@ -18,9 +18,7 @@ option                 default                             alternatives
 ``advantage``          ``"soft"``: Algorithm 1's eq.        ``"q"``: eq. `eq:adv_old`;
                        `eq:adv` (paper)                     ``"authors"``: the authors' code;
                                                             ``"worth"``: each policy's soft
-                                                            value under its own critic;
-                                                            ``"improvement"``: both actions
-                                                            under the source's own critic
+                                                            value under its own critic
 ``j2``                 ``"cross_entropy"``: -log pi(a_mu)   ``"bce"``: the authors' code
                        (paper)
 ``beta_reduction``     ``"batch"``: one beta per step       ``"sample"``: a weight per sample
@@ -155,9 +153,7 @@ class APTLoss(SACLoss):
             eq. `eq:adv`), ``"q"`` (eq. `eq:adv_old`), ``"authors"`` (Q - (Q_target - alpha
             log p), the authors' code) or ``"worth"`` ((1 - gamma) times the source's soft value
             under its own critic minus the target actor's under the target critic: beta > 1
-            where the source is worth more on the target; needs ``source_critic="own"``) or
-            ``"improvement"`` (as ``"worth"``, with the target actor's action also judged by
-            the source's own critic, which pi_phi does not maximise; one source only).
+            where the source is worth more on the target; needs ``source_critic="own"``).
         j2: ``"cross_entropy"`` (default): J2 = E_mu[-log pi(a_mu|s)], the paper's;
             ``"bce"``: BCE(sigmoid(a_pi), a_mu) on reparametrised samples, the authors' code.
         beta_reduction: ``"batch"``: one beta per gradient step, exp of the batch mean of
@@ -188,9 +184,6 @@ class APTLoss(SACLoss):
             `qvalue_network_params` (`checkpoint.load_source_critic`); loaded into the source
             critic and its target. Without them both start from `source_qvalue_network`. A
             list, one per source (or None), with several sources.
-        source_update_start: J1(psi) counts only from this many updates on (a delayed
-            source update; the source critic trains from the start). The count is the
-            buffer `num_updates`, which every forward with gradients enabled increments.
         log_prob_eps: clip of actions inside the box for log pi(a_mu|s), see
             `tanh_normal_log_prob`.
         return_guard: beta at most exp(`source_rate_gap`), a buffer the run's updater sets
@@ -200,11 +193,7 @@ class APTLoss(SACLoss):
         update_order: how an updater applies the terms. ``"parallel"`` (default, the paper's
             Algorithm 1): one gradient step on their sum. ``"sequential"`` (the authors'
             code): one step per stage of `SEQUENTIAL_STAGES`, each computed after the
-            previous stages' steps; `num_updates` then counts one update per round of stages
-            (`count_update`).
-        source_choice: with several sources, ``"all"`` (default): every source's
-            beta_i * J2_i; ``"cup"``: at each state only the source with the largest
-            positive A_S - A_T (CUP's critic-guided choice, `functional.critic_guided_choice`).
+            previous stages' steps.
         **sac_kwargs: any `SACLoss` option (``alpha_init``, ``fixed_alpha``, ...).
 
     The forward returns ``loss_actor``, ``loss_qvalue``, ``loss_alpha``, ``alpha``,
@@ -253,11 +242,9 @@ class APTLoss(SACLoss):
         source_critic: str = "own",
         source_qvalue_network: TensorDictModule | list[TensorDictModule] | None = None,
         source_qvalue_params: TensorDictBase | list[TensorDictBase | None] | None = None,
-        source_update_start: int = 0,
         log_prob_eps: float = 1e-6,
         return_guard: bool = False,
         update_order: str = "parallel",
-        source_choice: str = "all",
         **sac_kwargs,
     ) -> None:
         sources = _as_list(source_actor_network)
@@ -279,23 +266,14 @@ class APTLoss(SACLoss):
                 "source_alpha='shared'."
             )
         _check_choice("update_order", update_order, UPDATE_ORDERS)
-        _check_choice("source_choice", source_choice, F.SOURCE_CHOICES)
         if not beta_max > 0:
             raise ValueError(f"beta_max must be > 0, got {beta_max}.")
-        if source_update_start < 0:
-            raise ValueError(f"source_update_start must be >= 0, got {source_update_start}.")
         own = sync_source and source_critic == "own"
-        if advantage in ("worth", "improvement") and (not own or beta_grad):
+        if advantage == "worth" and (not own or beta_grad):
             raise ValueError(
                 f"advantage={advantage!r} measures the source under its own critic: it needs "
                 "sync_source=True, source_critic='own' and beta_grad=False; with other "
                 "options choose another advantage (e.g. 'soft', the paper's eq. eq:adv)."
-            )
-        if advantage == "improvement" and len(sources) > 1:
-            raise ValueError(
-                "advantage='improvement' judges pi's action by each source's own critic, "
-                "one A_T per source; it supports one source. With several sources choose "
-                "advantage='worth'."
             )
         if own and any(critic is None for critic in source_critics):
             raise ValueError(
@@ -318,14 +296,11 @@ class APTLoss(SACLoss):
             beta_grad,
             log_prob_eps,
             return_guard,
-            source_choice,
         )
         self.sync_source = sync_source
         self.update_order = update_order
         self.source_critic = source_critic
         self.own_source_critic = own
-        self.source_update_start = int(source_update_start)
-        self.register_buffer("num_updates", torch.zeros((), dtype=torch.long))
         self.num_sources = len(sources)
         self.source_alpha = source_alpha
         if source_alpha == "own":  # one per source, from alpha_init, trained like log_alpha
@@ -503,10 +478,6 @@ class APTLoss(SACLoss):
         return clamped_temperature(self.source_log_alpha, self.min_log_alpha, self.max_log_alpha)
 
     # -- forward --------------------------------------------------------------------------
-    def count_update(self) -> None:
-        """One more update on the delayed source update's clock (`num_updates`)."""
-        self.num_updates += 1
-
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         if self.reduction != "mean":
             raise NotImplementedError("APTLoss supports reduction='mean' only.")
@@ -549,10 +520,6 @@ class APTLoss(SACLoss):
                 )[0]
                 for i, actor in enumerate(self.source_actors)
             )
-        q_pi_own = None
-        if self.transfer.advantage == "improvement":  # pi's action under the source's critic
-            a_pi = pi.action.detach()
-            q_pi_own = torch.stack([self._own_q(tensordict, a_pi, i) for i in range(len(mus))])
         if self.source_alpha == "own":
             log_mu = torch.stack([mu.log_prob for mu in mus])  # [S, B]
             out["loss_source_alpha"] = (
@@ -563,11 +530,7 @@ class APTLoss(SACLoss):
             out["source_alpha"] = source_alphas.mean()
         terms = transfer_terms(
             self.transfer,
-            SourceUpdate(
-                self.sync_source,
-                self.own_source_critic,
-                bool(self.num_updates >= self.source_update_start),
-            ),
+            SourceUpdate(self.sync_source, self.own_source_critic),
             self._alpha,
             pi.draws(),
             q_pi,
@@ -581,11 +544,8 @@ class APTLoss(SACLoss):
             source_rate_gap=self.source_rate_gap,
             redraw=lambda: self._redraw(tensordict),
             target_values=lambda a_pi, a_mu: self._target_values(tensordict, a_pi, a_mu),
-            q_pi_own=q_pi_own,
         )
         out.update((key, terms[key].mean()) for key in LOSS_TERMS if key in terms)
-        if torch.is_grad_enabled() and self.update_order == "parallel":
-            self.count_update()
         out.update(alpha=self._alpha, entropy=-pi.log_prob.detach().mean())
         out.update(source_diagnostics(terms, self.num_sources, lambda t: t.mean(-1)))
         return TensorDict(out, batch_size=[])

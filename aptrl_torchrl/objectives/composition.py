@@ -38,12 +38,10 @@ class Draws:
 @dataclass(frozen=True)
 class SourceUpdate:
     """How the sources are trained: `sync` (J1(psi) on target data), `own_critic` (J1 on each
-    source's own critic, else on the target critic), `started` (the delayed source update's
-    gate: `APTLoss.source_update_start` reached)."""
+    source's own critic, else on the target critic)."""
 
     sync: bool = True
     own_critic: bool = True
-    started: bool = True
 
 
 # (pi's draws, the sources' draws, Q(s, a_pi), Q(s, a_mu)): the advantages' own draws
@@ -69,7 +67,6 @@ def transfer_terms(
     source_rate_gap: Tensor | None = None,
     redraw: Redraw | None = None,
     target_values: TargetValues | None = None,
-    q_pi_own: Tensor | None = None,
 ) -> dict[str, Tensor]:
     """APT-RL's terms per sample, from the actors' draws and the critics' values.
 
@@ -91,15 +88,11 @@ def transfer_terms(
         redraw: with ``options.beta_grad``, the advantages' own draws (pi's differentiable,
             the sources' detached), so that the gradient of beta * J2 is unbiased.
         target_values: the target critic's values at (a_pi, a_mu), for ``"authors"``.
-        q_pi_own: min Q_S(s, a_pi) of each source's own critic [S, ..., B], weights and a_pi
-            detached, for ``"improvement"``.
 
-    With several sources, ``options.source_choice="all"`` sums every source's beta_i * J2_i;
-    ``"cup"`` keeps, at each sample, only the source with the largest positive A_S - A_T
-    (`functional.critic_guided_choice`).
+    With several sources the transfer term sums every source's beta_i * J2_i.
 
     Returns ``loss_transfer`` (beta * J2 summed over sources), ``loss_source_actor`` (J1(psi)
-    summed over sources, zero before the gate opens; with ``source_update.sync``), and per
+    summed over sources; with ``source_update.sync``), and per
     source the detached ``beta``, ``advantage_source``, ``advantage_target``, ``q_gap``,
     ``log_prob_gap`` and ``cross_entropy`` (J2).
     """
@@ -108,16 +101,12 @@ def transfer_terms(
         q_source = q_mu_own if source_update.own_critic else q_mu
         temperature = alpha if source_alpha is None else source_alpha
         loss = F.sac_actor_loss(mu.log_prob, q_source, temperature)
-        out["loss_source_actor"] = (loss if source_update.started else loss * 0.0).sum(0)
-    if options.advantage in ("worth", "improvement"):
-        # worth: each actor under the critic that evaluates it; improvement: both under Q_S
-        if options.advantage == "improvement" and q_pi_own is None:
-            raise ValueError("advantage='improvement' needs Q_S(s, a_pi) (`q_pi_own`).")
-        q_pi_adv = q_pi if options.advantage == "worth" else q_pi_own
+        out["loss_source_actor"] = loss.sum(0)
+    if options.advantage == "worth":  # each actor under the critic that evaluates it
         advantage_source, advantage_target = F.advantages(
             options.advantage,
             alpha,
-            q_pi_adv,
+            q_pi,
             pi.log_prob,
             q_mu_own,
             mu.log_prob,
@@ -158,8 +147,6 @@ def transfer_terms(
         half_range,
         source_rate_gap,
     )
-    if options.source_choice == "cup":  # one source per state, where it is worth more
-        beta = beta * F.critic_guided_choice((advantage_source - advantage_target).detach())
     out["loss_transfer"] = (beta * cross_entropy).sum(0)
     q_gap, log_prob_gap = F.advantage_parts(q_pi, pi.log_prob, q_mu, mu.log_prob)
     sources = mu.log_prob.shape[:1]

@@ -24,10 +24,9 @@ LOG_2 = math.log(2.0)
 # SafeTanh's clamp of tanh inside (-1, 1) (torchrl's TanhNormal samples)
 ACTION_EPS = torch.finfo(torch.float32).resolution
 
-ADVANTAGE_FORMS = ("soft", "q", "authors", "worth", "improvement")
+ADVANTAGE_FORMS = ("soft", "q", "authors", "worth")
 J2_FORMS = ("cross_entropy", "bce")
 BETA_REDUCTIONS = ("batch", "sample")
-SOURCE_CHOICES = ("all", "cup")
 
 
 # -- the TanhNormal policy ------------------------------------------------------------------
@@ -136,12 +135,6 @@ def advantages(
       so beta > 1 exactly where following the source is worth more, and it does not fall
       merely because pi has caught up with its own critic. The caller passes Q_S(s, a_mu)
       as `q_mu` and (1 - gamma) as `value_scale`.
-    * ``"improvement"`` (this library's, an option; docs/design.md section 22): as ``"worth"``
-      but the target actor's action is judged by the source's own critic too, A_T = (1 -
-      gamma) [Q_S(s, a_pi) - alpha log pi(a_pi|s)]: the soft one-step improvement test of
-      pi over mu (policy improvement under mu's soft value). pi_phi is trained on the target
-      critic, not on Q_S, so A_T does not carry pi's exploitation of the critic it maximises.
-      The caller passes Q_S(s, a_pi) as `q_pi` and Q_S(s, a_mu) as `q_mu`.
 
     log_mu is the source's log-prob of its own action. The source's side is detached; the
     target's too, unless `differentiable` (the authors' gradient through beta into phi).
@@ -155,7 +148,7 @@ def advantages(
             raise ValueError("advantage='authors' needs the target critic's values.")
         return q_mu - (target_q_mu - alpha * log_mu), q_pi - (target_q_pi - alpha * log_pi)
     value = soft_state_value(q_pi, log_pi, alpha)
-    if form in ("worth", "improvement"):  # they differ in the critic the caller passes
+    if form == "worth":
         return value_scale * soft_state_value(q_mu, log_mu, alpha), value_scale * value
     if form == "soft":
         return soft_state_value(q_mu, log_mu, alpha) - value, soft_state_value(
@@ -187,16 +180,6 @@ def transfer_weight(gap: Tensor, reduction: str, log_beta_max: float) -> Tensor:
     elif reduction != "sample":
         raise ValueError(f"beta_reduction must be one of {BETA_REDUCTIONS}, got {reduction!r}.")
     return gap.clamp(max=log_beta_max).exp()
-
-
-def critic_guided_choice(gap: Tensor) -> Tensor:
-    """CUP's per-state choice among several sources (Zhang et al., critic-guided policy reuse):
-    1 for the source with the largest A_S - A_T at each sample where that gap is positive (the
-    source is worth more than the target actor there), else 0; `gap` [S, ..., B] -> [S, ..., B].
-    """
-    best = gap.argmax(0, keepdim=True)
-    chosen = torch.zeros_like(gap, dtype=torch.bool).scatter_(0, best, True)
-    return (chosen & (gap > 0)).to(gap.dtype)
 
 
 def policy_cross_entropy(
@@ -234,7 +217,6 @@ class TransferOptions:
     beta_grad: bool = False  # differentiate beta * J2 through beta (through A_T) into phi
     log_prob_eps: float = 1e-6  # `tanh_normal_log_prob_at`'s clip inside the box
     return_guard: bool = False  # beta <= exp(the source's measured reward-rate gap)
-    source_choice: str = "all"  # several sources: "all" weighted by their betas | "cup"
 
 
 def transfer_term(

@@ -173,7 +173,6 @@ APT_OPTIONS = (
     "sync_source",
     "source_alpha",
     "own_source_critic",
-    "source_update_start",
     "update_order",
 )
 # the ensembles each loss term trains (`update_order="sequential"` steps them stage by stage)
@@ -275,7 +274,6 @@ class FusedUpdate(nn.Module):
         if self.apt:
             for name in APT_OPTIONS:
                 setattr(self, name, getattr(first, name))
-            self.num_updates = int(first.num_updates)
             # each source's, [S, K] (one source too: the terms carry a sources axis, and a
             # [K] gap would broadcast against it as if it were one); a [K] copy fills it
             self.register_buffer("source_rate_gap", torch.full((self.s, self.k), float("inf")))
@@ -364,9 +362,6 @@ class FusedUpdate(nn.Module):
         losses = self.losses
         for name in self.networks:
             getattr(self, name).write_to(self._layers_of(name))
-        if self.apt:
-            for loss in losses:
-                loss.num_updates.fill_(self.num_updates)
         for k, loss in enumerate(losses):
             loss.log_alpha.data.copy_(self.log_alpha[k])
             if self.apt and self.source_alpha == "own":
@@ -382,8 +377,6 @@ class FusedUpdate(nn.Module):
             self.log_alpha.data[k].copy_(loss.log_alpha.detach())
             if self.apt and self.source_alpha == "own":
                 self.source_log_alpha.data[k].copy_(loss.source_log_alpha.detach())
-        if self.apt:
-            self.num_updates = int(self.losses[0].num_updates)
 
     def source_outputs(self, observation: Tensor) -> Tensor:
         """Every run's sources' network outputs at `observation` [K, N, obs] -> [S, K, N, 2A]."""
@@ -458,15 +451,10 @@ class FusedUpdate(nn.Module):
         shape = tuple(batch["action"].shape[1:])
         noise = list(noise) if noise is not None else None
         draw = (lambda: noise.pop(0)) if noise is not None else (lambda: self._noise(shape))
-        return TensorDict(self._terms(batch, draw, self._started()), batch_size=[self.k])
+        return TensorDict(self._terms(batch, draw), batch_size=[self.k])
 
-    def _started(self) -> bool:
-        """Whether the delayed source update has started (`APTLoss.source_update_start`)."""
-        return self.apt and self.num_updates >= self.source_update_start
-
-    def _terms(self, batch, draw, started: bool) -> dict[str, Tensor]:
-        """`forward`'s terms as a dict, the draws taken from `draw()`; `started` is passed in
-        (not read from the update count) so that a compiled graph never depends on it."""
+    def _terms(self, batch, draw) -> dict[str, Tensor]:
+        """`forward`'s terms as a dict, the draws taken from `draw()`."""
         obs = batch["observation"]
         alpha = clamped_temperature(self.log_alpha, self.min_log_alpha, self.max_log_alpha)
         alpha = alpha.unsqueeze(-1)  # [K, 1]
@@ -488,14 +476,14 @@ class FusedUpdate(nn.Module):
             self.log_alpha.unsqueeze(-1), log_pi, self.target_entropy
         ).mean(-1)
         if self.apt:
-            out.update(self._transfer(batch, alpha, q, sample, draw, started))
+            out.update(self._transfer(batch, alpha, q, sample, draw))
         out.update(alpha=alpha.squeeze(-1), entropy=-log_pi.detach().mean(-1))
         return out
 
-    def _terms_of_noise(self, batch: dict, noise: list[Tensor], started: bool) -> dict:
+    def _terms_of_noise(self, batch: dict, noise: list[Tensor]) -> dict:
         """`_terms` with every draw given: the function that `compile_terms` compiles."""
         noise = list(noise)
-        return self._terms(batch, lambda: noise.pop(0), started)
+        return self._terms(batch, lambda: noise.pop(0))
 
     # -- the compiled step (`compile=true`) -----------------------------------------------
     def compile_terms(self) -> bool:
@@ -503,11 +491,10 @@ class FusedUpdate(nn.Module):
         with inductor; False, with one line on stderr, where no C++ compiler is found.
 
         The draws come from the runs' generators outside the graph, in the eager order: the
-        first step of each kind (before and after a delayed source update starts) runs
-        eagerly and counts them, so the compiled steps draw exactly what the eager ones
-        would. The graph is built for one batch shape (`dynamic=False`); Adam, clipping and
-        the Polyak updates stay eager (fused and foreach kernels already). Each compiled
-        instance is one more graph of the same function: torch allows 8 per process
+        first step runs eagerly and counts them, so the compiled steps draw exactly what the
+        eager ones would. The graph is built for one batch shape (`dynamic=False`); Adam,
+        clipping and the Polyak updates stay eager (fused and foreach kernels already). Each
+        compiled instance is one more graph of the same function: torch allows 8 per process
         (`torch._dynamo.config.recompile_limit`); a script compiles one or two."""
         if not any(shutil.which(cc) for cc in (os.environ.get("CXX", "g++"), "g++", "c++")):
             print(
@@ -515,29 +502,28 @@ class FusedUpdate(nn.Module):
             )
             return False
         self._compiled = torch.compile(self._terms_of_noise, dynamic=False, fullgraph=True)
-        self._draw_counts: dict[bool, int] = {}
+        self._draw_count: int | None = None
         return True
 
     def _step_terms(self, batch, noise: Sequence[Tensor] | None) -> TensorDict:
         """One stage's terms: compiled where `compile_terms` ran and no noise is given."""
         if self._compiled is None or noise is not None:
             return self(batch, noise)
-        started = self._started()
         shape = tuple(batch["action"].shape[1:])
-        count = self._draw_counts.get(started)
-        if count is None:  # the first step of its kind: eager, counting the draws
+        count = self._draw_count
+        if count is None:  # the first step: eager, counting the draws
             counted: list[Tensor] = []
 
             def draw() -> Tensor:
                 counted.append(self._noise(shape))
                 return counted[-1]
 
-            terms = self._terms(batch, draw, started)
-            self._draw_counts[started] = len(counted)
+            terms = self._terms(batch, draw)
+            self._draw_count = len(counted)
         else:
             tensors = {key: batch[key] for key in CRITIC_KEYS}
             noise = [self._noise(shape) for _ in range(count)]
-            terms = self._compiled(tensors, noise, started)
+            terms = self._compiled(tensors, noise)
         return TensorDict(terms, batch_size=[self.k])
 
     def _all_actors(self, obs: Tensor) -> Tensor:
@@ -610,7 +596,7 @@ class FusedUpdate(nn.Module):
         q = self._twin(x, self.source_critic, detached).min(1).values  # [K*S, B]
         return q.unflatten(0, (self.k, self.s)).transpose(0, 1)
 
-    def _transfer(self, batch, alpha, q, sample, draw, started) -> dict[str, Tensor]:
+    def _transfer(self, batch, alpha, q, sample, draw) -> dict[str, Tensor]:
         """APT-RL's terms [K] (`composition.transfer_terms`, as `APTLoss`), the sources' own
         critic loss first, in `APTLoss`'s order of random draws."""
         k, obs = self.k, batch["observation"]
@@ -621,9 +607,6 @@ class FusedUpdate(nn.Module):
         if self.own_source_critic:
             out["loss_source_qvalue"] = self._source_critic_loss(batch, source_alphas, draw)
             q_mu_own = self._own_q(obs, mu.action)
-        q_pi_own = None  # `advantage="improvement"`: pi's action under the source's critic
-        if self.transfer.advantage == "improvement":
-            q_pi_own = self._own_q(obs, pi.action.detach().expand(self.s, *pi.action.shape))
         if self.source_alpha == "own":
             log_alphas = self.source_log_alpha.transpose(0, 1).unsqueeze(-1)  # [S, K, 1]
             out["loss_source_alpha"] = (
@@ -656,7 +639,7 @@ class FusedUpdate(nn.Module):
 
         terms = transfer_terms(
             self.transfer,
-            SourceUpdate(self.sync_source, self.own_source_critic, started),
+            SourceUpdate(self.sync_source, self.own_source_critic),
             alpha,
             pi,
             q[0],
@@ -670,7 +653,6 @@ class FusedUpdate(nn.Module):
             source_rate_gap=self.source_rate_gap,
             redraw=redraw,
             target_values=target_values,
-            q_pi_own=q_pi_own,
         )
         out.update((key, terms[key].mean(-1)) for key in LOSS_TERMS if key in terms)
         out.update(source_diagnostics(terms, self.s, lambda t: t.mean(-1)))
@@ -745,6 +727,4 @@ class FusedUpdate(nn.Module):
                     self.source_critic.weights(),
                     self.target_update_rate,
                 )
-        if self.apt:
-            self.num_updates += 1
         return out.detach()

@@ -88,7 +88,8 @@ def package_versions() -> dict[str, str | None]:
 @functools.cache
 def source_commit() -> str | None:
     """The git commit of the code that runs (`<hash>+dirty` with uncommitted changes to
-    tracked files), None outside a git checkout: what reproduces a run (check it out)."""
+    tracked files outside `results/`, where sweeps write), None outside a git checkout: what
+    reproduces a run (check it out)."""
     root = Path(__file__).resolve().parents[2]
     try:
         head = subprocess.run(
@@ -99,7 +100,8 @@ def source_commit() -> str | None:
             check=True,
         ).stdout.strip()
         status = subprocess.run(
-            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no", "--"]
+            + [".", ":!results"],
             capture_output=True,
             text=True,
             timeout=10,

@@ -27,18 +27,16 @@ from torchrl.envs import EnvBase
 from torchrl.objectives import LossModule
 from torchrl.record.loggers import Logger
 
-from ..actor_choice import EvidenceChoice, source_index
+from ..actor_choice import ActorChoice, make_actor_choice, source_index
 from ..checkpoint import save_checkpoint
 from ..device import resolve_device
 from ..models import actor_network_widths
 from ..tasks import make_env
-from .episodes import EpisodeLedger, source_actor_name
 from .evaluation import Evaluator, on_device
 from .liveness import running_marker
 from .metrics import LossMeans, MetricsTable, summarize
 from .resume import env_state, set_env_state, truncate_table
 from .settings import RunSettings
-from .source_floor import SourceFloor
 from .streams import stream_seed
 
 
@@ -155,50 +153,27 @@ class Run:
             )
         self.source_actors = [source.to(self.device) for source in sources]
         self.source_actor = self.source_actors[0] if sources else None  # source 0
-        choices = [settings.collect.behaviour != "target", settings.deploy != "target"]
-        if any(choices) and source_actor is None:
+        collect, choice = settings.collect, settings.choice
+        if choice.rule != "target" and source_actor is None:
             raise ValueError(
-                "collector.behaviour and deploy other than 'target' choose between APT-RL's "
-                f"source and target actors: {settings.algorithm} has no source actor."
+                f"choice.rule={choice.rule!r} chooses between APT-RL's source and target "
+                f"actors: {settings.algorithm} has no source actor."
             )
-        if settings.init_target != "scratch":
-            self._check_copyable(self.source_actor, actor)
-        # the target actor was copied from the source at the first update (`init_target`):
-        # None before that update, and for `init_target="scratch"`
-        self.target_from_source: bool | None = None
-        # each source's A_S - A_T of the last update round (None before any): whether the
-        # candidate source (`_acting_candidate`) acts, or is deployed (`deploy="worth"`)
-        self.source_worths: list[float] | None = None
-        # several sources: each one's beta_i of the last update round (None before any), which
-        # chooses the source that may act
-        self.source_betas: list[float] | None = None
-        self.acting_source = False
-        self.acting_index = 0
-        self.warmup_actor = 0  # with probes: the candidate that plays the rest of the warm-up
-        self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
-        self.refreshes = 0  # training episodes a refresh played (a stale actor's)
-        # who acted in the training episodes, and their returns
-        self.ledger = EpisodeLedger(
-            sources=getattr(loss, "num_sources", 1),
-            compare_sources=settings.rate_reference == "sources",
+        # who acts and who is deployed: the run's `ActorChoice`, which holds all of that state;
+        # the loss's sources act in the warm-up (an APT-RL loss: `collect.source_frames`)
+        sources = getattr(loss, "num_sources", 0)
+        self.choice: ActorChoice = make_actor_choice(
+            choice.rule,
+            sources,
+            collect.init_random_frames,
+            source_frames=collect.source_frames if sources else 0,
+            probe_frames=collect.source_probe_frames,
+            random_probe=collect.random_probe,
+            source_floor=choice.source_floor,
+            max_age=choice.max_age,
+            z=choice.z,
+            frozen_sources=not getattr(loss, "sync_source", True),
         )
-        # APT-RL's source floor (`RunSettings.source_floor`): None where off
-        self.source_floor: SourceFloor | None = None
-        if settings.source_floor:
-            if source_actor is None:
-                raise ValueError(
-                    f"source_floor keeps APT-RL's source actors: {settings.algorithm} has none."
-                )
-            self.source_floor = SourceFloor(len(self.source_actors), settings.source_floor_critic)
-        # `collector.behaviour=evidence`: the component that chooses who acts and is deployed
-        self.choice: EvidenceChoice | None = None
-        if settings.collect.behaviour == "evidence":
-            self.choice = EvidenceChoice(
-                len(self.source_actors),
-                settings.evidence_max_age,
-                settings.evidence_z,
-                frozen_sources=not getattr(loss, "sync_source", True),
-            )
         self.critic_params = critic_params
         if critic_params is None:
             self.critic_params = getattr(loss, "qvalue_network_params", None)
@@ -229,51 +204,11 @@ class Run:
             [on_device(source, self.device) for source in self.source_actors] or None,
         )
 
-    def _check_copyable(self, source_actor: torch.nn.Module | None, actor: torch.nn.Module):
-        """`init_target` copies the source actor into the target actor: same widths only."""
-        if source_actor is None:
-            raise ValueError(
-                f"init_target={self.settings.init_target!r} starts the target actor from "
-                f"APT-RL's source actor: {self.settings.algorithm} has no source actor."
-            )
-        if len(self.source_actors) > 1:
-            raise ValueError(
-                f"init_target={self.settings.init_target!r} copies one source into the target "
-                f"actor; with {len(self.source_actors)} sources use init_target=scratch."
-            )
-        widths = actor_network_widths(source_actor), actor_network_widths(actor)
-        if widths[0] != widths[1]:
-            raise ValueError(
-                f"init_target={self.settings.init_target!r} copies the source actor (widths "
-                f"{widths[0]}) into the target actor (widths {widths[1]}): give the target "
-                f"the source's hidden widths, e.g. model.hidden={list(widths[0][1:-1])}."
-            )
-
-    def starts_from_source(self) -> bool:
-        """At the first update (`init_target`): the target actor starts as the source (and
-        records the choice in `target_from_source`)."""
-        init = self.settings.init_target
-        if init == "scratch":
-            return False
-        self.target_from_source = init == "source" or self.ledger.source_earns_more()
-        return self.target_from_source
-
     # -- what the updater and the driver report -------------------------------------------
     def record_losses(self, losses: TensorDictBase, updates: int) -> None:
         """The mean loss outputs of `updates` updates; logged every `log.interval` frames."""
         self.updates += updates
-        if "advantage_source" in losses.keys():
-            target = float(losses["advantage_target"])
-            if "advantage_source0" in losses.keys():  # several sources
-                sources = range(self.loss.num_sources)
-                self.source_worths = [
-                    float(losses[f"advantage_source{i}"]) - target for i in sources
-                ]
-                self.source_betas = [float(losses[f"beta{i}"]) for i in sources]
-            else:
-                self.source_worths = [float(losses["advantage_source"]) - target]
-        if self.choice is not None:
-            self.choice.updated(self.updates)
+        self.choice.updated(self.updates, losses)
         self.losses.add(losses)
         self._logged.add(losses)
         if self.logger is not None and self.frames >= self._next_log:
@@ -285,108 +220,14 @@ class Run:
 
     @property
     def deployed_source_index(self) -> int:
-        """The source that is, or would be, deployed: by measured returns (`deploy="returns"`:
-        `EpisodeLedger.best_source`; `"episodes"`: the largest last training return), else the
-        one that may act (`_acting_candidate`)."""
-        if self.choice is not None:
-            return source_index(self.choice.deployed()) or 0
-        if self.settings.deploy == "returns":
-            return self.ledger.best_source()
-        if self.settings.deploy == "episodes":
-            return self.ledger.best_source(self.ledger.last_return)
-        return self._acting_candidate()
+        """The source that is deployed, or would be (`ActorChoice.deployed`); 0 when the
+        target actor is."""
+        return source_index(self.choice.deployed()) or 0
 
     @property
     def deploys_source(self) -> bool:
-        """A source (`deployed_source_index`) is the deployed policy (`RunSettings.deploy`)."""
-        deploy = self.settings.deploy
-        if self.choice is not None:
-            return self.choice.deployed() != "target"
-        if deploy == "returns":
-            return self.ledger.source_earns_more(self.deployed_source_index)
-        if deploy == "episodes":
-            return self.ledger.source_returned_more(self.deployed_source_index)
-        if deploy == "worth":
-            worths = self.source_worths
-            return worths is None or worths[self.deployed_source_index] > 0
-        return False
-
-    @property
-    def acting_name(self) -> str:
-        """The ledger's name of the actor that acts now (`EpisodeLedger`)."""
-        return source_actor_name(self.acting_index) if self.acting_source else "target"
-
-    def _acting_candidate(self) -> int:
-        """The source that may act: with several sources the one of the largest beta_i (its
-        critic's worth capped by its measured reward rate, `return_guard`), so that a source
-        whose own critic still rates it by its source task does not take the training frames
-        from a helpful one; with one source, that source."""
-        betas = self.source_betas
-        if betas is None:  # before any update, or one source
-            return 0
-        return max(range(len(betas)), key=betas.__getitem__)
-
-    def choose_behaviour(self) -> None:
-        """At an episode's start (`collector.behaviour` "worth", "guarded" or "returns",
-        `_choose_by_returns`): the candidate
-        source (`_acting_candidate`) acts if it is worth more than the target actor, by the
-        last update round's A_S - A_T, and ("guarded") earned at least the target actor's
-        reward per step. Any behaviour: a stale deployed source plays the episode
-        (`RunSettings.deploy_refresh_frames`)."""
-        behaviour = self.settings.collect.behaviour
-        if self.choice is not None:
-            index = source_index(self.choice.episode_start())
-            self.acting_source, self.acting_index = index is not None, index or 0
-        elif behaviour == "returns":
-            self._choose_by_returns()
-        elif behaviour in ("worth", "guarded"):
-            self.acting_index = self._acting_candidate()
-            worths = self.source_worths
-            acts = worths is not None and worths[self.acting_index] > 0
-            if behaviour == "guarded":
-                acts = acts and self.ledger.source_earns_more(self.acting_index)
-            self.acting_source = acts
-        self._refresh_deployed_source()
-
-    def _choose_by_returns(self) -> None:
-        """`collector.behaviour="returns"`: the actor of the larger last whole-episode return
-        acts; the other plays the episode if it has not acted for `refresh_frames` frames."""
-        i = self._acting_candidate()
-        name = source_actor_name(i)  # a source without a whole episode yet acts, to be measured
-        acts = math.isnan(self.ledger.last_return(name)) or self.ledger.source_returned_more(i)
-        if self._refreshes("target" if acts else name, self.settings.collect.refresh_frames):
-            acts = not acts
-        self.acting_index, self.acting_source = i, acts
-
-    def _refresh_deployed_source(self) -> None:
-        """`deploy_refresh_frames`: the deployed source plays this episode if it has not acted
-        for that many frames; its old reward window, of older weights, is dropped."""
-        refresh = self.settings.deploy_refresh_frames
-        if refresh is None or self.acting_source or not self.deploys_source:
-            return
-        i = self.deployed_source_index
-        if self._refreshes(source_actor_name(i), refresh):
-            self.acting_source, self.acting_index = True, i
-
-    def _refreshes(self, actor: str, idle_frames: int) -> bool:
-        """`actor` has not acted for `idle_frames` frames: it is to play this episode, its
-        reward window (of older weights) is dropped, and the refresh is counted."""
-        if self.ledger.frames_since(actor) < idle_frames:
-            return False
-        self.ledger.forget_rate(actor)
-        self.refreshes += 1
-        return True
-
-    def episodes_ended(self, ended: list[tuple[str, float, int]]) -> None:
-        """The whole training episodes (actor, return, steps) of the last observed batch."""
-        if self.choice is not None:
-            for actor, episode_return, steps in ended:
-                self.choice.episode_ended(actor, episode_return, steps)
-
-    def count_acting(self) -> None:
-        """One frame after the warm-up, by the source or the target actor."""
-        self.acted["frames"] += 1
-        self.acted["source"] += int(self.acting_source)
+        """A source (`deployed_source_index`) is the deployed policy."""
+        return self.choice.deployed() != "target"
 
     @property
     def eval_due(self) -> bool:
@@ -405,19 +246,7 @@ class Run:
         action gaps (keyed by column)."""
         extra = self.losses.pop(self.settings.tracked)
         extra.update(self._measured_columns(measured or {}))
-        if self.source_actor is not None:  # the share of frames the source acted, and the
-            extra["source_acted"] = self.acted["source"] / max(self.acted["frames"], 1)
-            self.acted = {"frames": 0, "source": 0}
-            for actor in self.ledger.actors[:-1]:  # last training episode each actor played
-                extra[f"train_return_{actor}"] = self.ledger.last_return(actor)
-            if self.choice is not None:  # what the choice read: each actor's lower bound
-                extra.update(self.choice.columns())
-            if self.source_floor is not None:  # how often a source's kept weights came back
-                extra["source_restores"] = self.source_floor.restores
-            if self.settings.deploy_refresh_frames is not None:  # episodes a refresh played
-                extra["source_refreshes"] = self.refreshes
-            elif self.settings.collect.behaviour == "returns":  # of either actor
-                extra["refreshes"] = self.refreshes
+        extra.update(self.choice.columns())  # who acted, and what the choice read
         row = self.evaluator.evaluate(
             self.frames,
             self.updates,
@@ -516,8 +345,6 @@ class Run:
         if rows:
             summary = summarize(rows, wall, self.algorithm, s.task, s.seed, s.tracked)
         summary.update(extra or {})
-        if self.settings.init_target != "scratch":
-            summary["target_from_source"] = self.target_from_source
         summary.update(status=status, reason=reason, run_id=self.folder.name)
         self.write_summary(summary)
         if self.logger is not None:
@@ -550,19 +377,7 @@ class Run:
             },
             # the loss means since the last evaluation and log (a stop between evaluations)
             "loss_means": {"eval": self.losses.state_dict(), "log": self._logged.state_dict()},
-            "actor_choice": {
-                "source_worths": self.source_worths,
-                "source_betas": self.source_betas,
-                "acting_source": self.acting_source,
-                "acting_index": self.acting_index,
-                "warmup_actor": self.warmup_actor,
-                "acted": dict(self.acted),
-                "refreshes": self.refreshes,
-                "ledger": self.ledger.state_dict(),
-                "target_from_source": self.target_from_source,
-                "source_floor": self.source_floor and self.source_floor.state_dict(),
-                "component": self.choice and self.choice.state_dict(),
-            },
+            "actor_choice": self.choice.state_dict(),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -577,33 +392,13 @@ class Run:
         set_env_state(self.env, state["env"])
         evaluation, evaluator = state["evaluation"], self.evaluator
         evaluator.first_row, evaluator.last_row = evaluation["first_row"], evaluation["last_row"]
-        warned = evaluation["erosion_warned"]  # a bool in resume files of one source
-        evaluator._erosion_warned = (
-            set(warned) if isinstance(warned, list) else ({0} if warned else set())
-        )
+        evaluator._erosion_warned = set(evaluation["erosion_warned"])
         evaluator.start = time.perf_counter() - evaluation["elapsed"]
         if evaluator.last_row is not None:
             truncate_table(evaluator.table, evaluator.last_row["frames"])
-        if "loss_means" in state:  # resume files written before it held none
-            self.losses.load_state_dict(state["loss_means"]["eval"])
-            self._logged.load_state_dict(state["loss_means"]["log"])
-        if "actor_choice" in state:
-            choice = state["actor_choice"]
-            worths = choice.get("source_worths")
-            if worths is None and choice.get("source_worth") is not None:  # one source's file
-                worths = [choice["source_worth"]]
-            self.source_worths, self.acting_source = worths, choice["acting_source"]
-            self.acting_index = choice.get("acting_index", 0)
-            self.warmup_actor = choice.get("warmup_actor", 0)
-            self.source_betas = choice.get("source_betas")
-            self.acted = dict(choice["acted"])
-            self.refreshes = choice.get("refreshes", 0)
-            self.ledger.load_state_dict(choice["ledger"])
-            self.target_from_source = choice.get("target_from_source")
-            if self.source_floor is not None and choice.get("source_floor"):
-                self.source_floor.load_state_dict(choice["source_floor"])
-            if self.choice is not None:
-                self.choice.load_state_dict(choice["component"])
+        self.losses.load_state_dict(state["loss_means"]["eval"])
+        self._logged.load_state_dict(state["loss_means"]["log"])
+        self.choice.load_state_dict(state["actor_choice"])
 
     def __repr__(self) -> str:
         return f"Run({self.algorithm}, {self.settings.task}, seed={self.seed}, {self.folder})"

@@ -18,56 +18,13 @@ def _positive(name: str, value: float, allow_zero: bool = False) -> None:
         raise ValueError(f"{name} must be {bound}, got {value!r}.")
 
 
-# who acts (`CollectSettings.behaviour`) and what is deployed (`RunSettings.deploy`)
-BEHAVIOURS = ("target", "worth", "guarded", "returns", "evidence")
-DEPLOYS = ("target", "worth", "returns", "episodes", "evidence")
-# how APT-RL's target actor (and critic) start their updates (`RunSettings.init_target`)
-INIT_TARGETS = ("scratch", "source", "guarded")
-# which critic a source floor keeps with a source's best actor (`RunSettings.source_floor_critic`)
-FLOOR_CRITICS = ("best", "trained")
-# what a config saved before `source_floor_critic` existed ran: the floor's first form
-FLOOR_CRITIC_BEFORE_OPTION = "best"
-# what a source's reward rate is measured against before the target actor or random actions
-# played (`RunSettings.rate_reference`), and what a config saved before the option ran
-RATE_REFERENCES = ("sources", "none")
-RATE_REFERENCE_BEFORE_OPTION = "none"
+# who acts after the warm-up and who is deployed (`ChoiceSettings.rule`, `actor_choice`)
+CHOICE_RULES = ("target", "worth", "evidence")
 
 
 def _choice(name: str, value: str, choices: tuple[str, ...]) -> None:
     if value not in choices:
         raise ValueError(f"{name} must be one of {choices}, got {value!r}.")
-
-
-def probed_candidates(
-    sources: int, source_frames: int, probe_frames: int | None, random_probe: bool
-) -> int:
-    """How many warm-up candidates play a probe (`CollectSettings.source_probe_frames`): the
-    `sources`, and random actions where `random_probe`; 0 where no probes run (no probe
-    length, one candidate, or probes that would fill the `source_frames`: then the sources
-    share them in equal blocks, `probes_do_not_fit` says so)."""
-    candidates = sources + int(random_probe)
-    if probe_frames is None or candidates < 2:
-        return 0
-    return candidates if candidates * probe_frames < source_frames else 0
-
-
-def probes_do_not_fit(
-    sources: int, source_frames: int, probe_frames: int | None, random_probe: bool
-) -> str | None:
-    """Why the probes asked for do not run (a warning for the run's log), or None: they run,
-    or none were asked for (no probe length, one source without `random_probe`, or no
-    source-acted frames: the warm-up is all random already)."""
-    candidates = sources + int(random_probe)
-    if probe_frames is None or candidates < 2 or not source_frames:
-        return None
-    if probed_candidates(sources, source_frames, probe_frames, random_probe):
-        return None
-    return (
-        f"{candidates} warm-up probes of {probe_frames} frames do not fit in the "
-        f"{source_frames} source-acted warm-up frames: no probe runs, and "
-        + ("the sources share them in equal blocks" if sources > 1 else "the source acts in all")
-        + " (lengthen the warm-up or shorten collector.source_probe_frames)."
-    )
 
 
 @dataclass(frozen=True)
@@ -135,20 +92,7 @@ class CollectSettings:
     rest if they earned more per step than every source; their frames then measure what a
     source earns before the target actor acts (the return guard's reference). Probes that do
     not fit in the source frames do not run, with a warning (`probes_do_not_fit`; the updater
-    knows the sources).
-
-    `behaviour`: who acts after the warm-up. ``"target"``: the target actor pi_phi (the
-    paper). ``"worth"`` (APT-RL only): at each episode's start, the source actor mu_psi if the
-    last update round's A_S - A_T was > 0 (the source is worth more), else pi_phi; so the
-    source's own updates see its own data (docs/design.md section 13). ``"guarded"``: as
-    ``"worth"``, and the source's measured reward per step must also be at least the target
-    actor's (`EpisodeLedger.source_earns_more`, the return guard's evidence), so that a
-    source whose critic still rates it by its source task does not play the episodes.
-    ``"returns"``: at each episode's start, the candidate source if its last whole training
-    episode returned at least the target actor's last one (or either has none yet), else
-    pi_phi, by the returns alone; and whichever of the two has not acted for
-    `refresh_frames` frames plays the episode instead, its reward window emptied first, so
-    that both returns stay those of current weights (docs/design.md section 22)."""
+    knows the sources)."""
 
     total_frames: int = 100_000
     frames_per_batch: int = 50
@@ -157,12 +101,8 @@ class CollectSettings:
     source_frames: int = 0
     source_probe_frames: int | None = None
     random_probe: bool = False
-    behaviour: str = "target"
-    refresh_frames: int = 5000
 
     def __post_init__(self) -> None:
-        _choice("collector behaviour", self.behaviour, BEHAVIOURS)
-        _positive("refresh_frames", self.refresh_frames)
         _positive("total_frames", self.total_frames)
         _positive("frames_per_batch", self.frames_per_batch)
         _positive("init_random_frames", self.init_random_frames, allow_zero=True)
@@ -224,54 +164,39 @@ class LogSettings:
 
 
 @dataclass(frozen=True)
+class ChoiceSettings:
+    """Who acts and who is deployed in an APT-RL run (`actor_choice.make_actor_choice`).
+
+    `rule`: ``"target"``: the target actor pi_phi acts after the warm-up and is deployed (the
+    paper, the authors' code; `TargetChoice`). ``"worth"``: at each training episode's start
+    the source acts if the last update round's A_S - A_T was > 0, and the source is deployed
+    while its last 1000 training frames earned at least the target actor's reward per step
+    (`WorthChoice`, docs/design.md sections 13, 21). ``"evidence"``: by fresh training
+    returns, `max_age` and `z` (`EvidenceChoice`, docs/design.md section 25).
+
+    `source_floor`: keep each source's weights of its best whole training episode and put them
+    back after one that earned less per step than its first (`SourceFloor`, design section
+    18); False: the source update runs unchecked (the paper, the authors' code).
+    """
+
+    rule: str = "target"
+    source_floor: bool = False
+    max_age: int = 5000
+    z: float = 1.0
+
+    def __post_init__(self) -> None:
+        _choice("choice rule", self.rule, CHOICE_RULES)
+        _positive("choice max_age", self.max_age)
+        _positive("choice z", self.z, allow_zero=True)
+
+
+@dataclass(frozen=True)
 class RunSettings:
     """Everything one run needs besides its loss: task, seed, device and the groups above.
 
     `tracked` names loss outputs averaged into each eval row (e.g. APT-RL's ``beta``).
-    `deploy`: the policy the run hands its user, evaluated as `eval_return` and saved in its
-    checkpoint. ``"target"``: the target actor. APT-RL only, choices from training data,
-    never from evaluations: ``"returns"``: the source actor while its last 1000 training
-    frames earned at least the reward per step of the target actor's last 1000 (before the
-    target actor acted: of the random warm-up's; before any frame: the source;
-    `EpisodeLedger.source_earns_more`); ``"worth"``: the source while the last update
-    round's A_S - A_T is > 0 (and before any update), by the critics; ``"episodes"``: the source
-    while its last whole training episode returned at least the target actor's (or the
-    target actor has none), the evidence of `collector.behaviour="returns"`; a rate per step
-    favours an actor whose episodes end early (Ant, docs/design.md section 22).
-    `deploy_refresh_frames` (``deploy="returns"``; None: off): when the deployed source has not
-    acted for this many frames, it plays the next training episode, its reward window emptied
-    first, so that the comparison and the source floor see the source's current weights; the
-    source update J1(psi) goes on changing them while the target actor acts (docs/design.md
-    section 22).
-
-    `init_target` (APT-RL only): what the target actor pi_phi is at the first update.
-    ``"scratch"``: fresh weights (the paper). ``"source"``: a copy of the source actor mu_psi,
-    and, where the source has its own critic, the target critic (and its delayed copy) a copy
-    of that critic. ``"guarded"``: ``"source"`` if the warm-up's source-acted frames earned at
-    least the reward per step of its random frames (`EpisodeLedger.source_earns_more`), else
-    ``"scratch"``: an adversarial source is not copied. Needs a source of the target actor's
-    widths.
-
-    `source_floor` (APT-RL only): keep each source's weights of its best whole training
-    episode and put them back after one that earned less per step than its first, unchanged
-    episode did (`SourceFloor`), so that the source update J1(psi) cannot leave a source
-    worse than it came. False: the source update runs unchecked (the paper, the authors'
-    code). `source_floor_critic`: which of the source's own critics comes back with it.
-    ``"trained"`` (default, design section 19): the one of the best episode after updates
-    began; an actor kept before (the warm-up's unchanged source) comes back alone, and its
-    critic keeps what it learnt rather than returning to its untrained start. ``"best"``
-    (the floor's first form): the one of the best episode, whenever that was.
-
-    `rate_reference` (APT-RL only): what each source's recent reward per step is measured
-    against (`EpisodeLedger.source_rate_gap`: the return guard, `deploy="returns"`,
-    `behaviour="guarded"`) before the target actor or random actions have played, as after a
-    warm-up the sources played throughout. ``"sources"`` (default, design section 20): the
-    best other source's; ``"none"``: nothing, each source unchecked until then.
-
-    ``behaviour="evidence"`` with ``deploy="evidence"`` (APT-RL only): `EvidenceChoice`, who
-    acts and who is deployed by fresh training returns; `evidence_max_age`: updates an
-    episode's return stays evidence of its actor; `evidence_z`: the deployed actor's lower
-    bound is its mean fresh return minus this many standard errors.
+    `choice`: who acts after the warm-up and who is deployed, APT-RL's only
+    (`ChoiceSettings`, `aptrl_torchrl.actor_choice`).
     """
 
     task: str
@@ -283,34 +208,9 @@ class RunSettings:
     eval: EvalSettings = field(default_factory=EvalSettings)
     log: LogSettings = field(default_factory=LogSettings)
     tracked: tuple[str, ...] = ()
-    deploy: str = "target"
-    deploy_refresh_frames: int | None = None
-    init_target: str = "scratch"
-    source_floor: bool = False
-    source_floor_critic: str = "trained"
-    rate_reference: str = "sources"
-    evidence_max_age: int = 5000
-    evidence_z: float = 1.0
+    choice: ChoiceSettings = field(default_factory=ChoiceSettings)
 
     def __post_init__(self) -> None:
-        _choice("deploy", self.deploy, DEPLOYS)
-        if (self.deploy == "evidence") != (self.collect.behaviour == "evidence"):
-            raise ValueError(
-                "collector.behaviour=evidence and deploy=evidence are one choice "
-                f"(`EvidenceChoice`): set both, got behaviour={self.collect.behaviour!r}, "
-                f"deploy={self.deploy!r}."
-            )
-        _positive("evidence_max_age", self.evidence_max_age)
-        if self.deploy_refresh_frames is not None:
-            _positive("deploy_refresh_frames", self.deploy_refresh_frames)
-            if self.deploy != "returns":
-                raise ValueError(
-                    f"deploy_refresh_frames refreshes the evidence of deploy='returns'; got "
-                    f"deploy={self.deploy!r} (set deploy_refresh_frames=null)."
-                )
-        _choice("rate_reference", self.rate_reference, RATE_REFERENCES)
-        _choice("init_target", self.init_target, INIT_TARGETS)
-        _choice("source_floor_critic", self.source_floor_critic, FLOOR_CRITICS)
         first = self.collect.first_update
         if self.updates_per_batch and self.collect.total_frames <= first:
             raise ValueError(

@@ -14,7 +14,6 @@ run trained next to others is the run trained alone.
 from __future__ import annotations
 
 import sys
-import warnings
 from collections.abc import Callable, Sequence
 from typing import Protocol
 
@@ -24,14 +23,13 @@ from torch import Tensor
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import SoftUpdate
 
+from ..actor_choice import source_index
 from ..objectives import APTLoss
 from ..objectives import functional as F
 from ..objectives.apt_loss import source_name, stage_keys, update_stages
-from .episodes import source_actor_name
 from .fused_update import FusedUpdate
 from .losses import make_optimizer
 from .run import Run, drawing_from
-from .settings import probed_candidates, probes_do_not_fit
 from .streams import stream_seed
 
 BATCH_KEYS = (
@@ -92,28 +90,7 @@ def gradient_step(
             torch.nn.utils.clip_grad_norm_(params, grad_clip)
         optimizer.step()
         terms.update({k: losses[k].detach() for k in keys})
-    if len(stages) > 1:
-        loss.count_update()
     return losses.detach().update(terms)
-
-
-# (target network, source network) pairs of an APTLoss that `init_target` copies: the actor,
-# and where the source has its own critic, the critic and its delayed copy
-ACTOR_COPY = (("actor_network_params", "source_actor_network_params"),)
-CRITIC_COPY = (
-    ("qvalue_network_params", "source_qvalue_network_params"),
-    ("target_qvalue_network_params", "target_source_qvalue_network_params"),
-)
-
-
-@torch.no_grad()
-def copy_source_into_target(loss: APTLoss) -> None:
-    """The source actor's weights into the target actor, in place; with the source's own
-    critic (`source_critic="own"`), also that critic's and its delayed copy's into the target
-    critic's (`RunSettings.init_target`)."""
-    pairs = ACTOR_COPY + (CRITIC_COPY if loss.own_source_critic else ())
-    for target, source in pairs:
-        getattr(loss, target).data.update_(getattr(loss, source).data)
 
 
 def random_actions(runs: Sequence[Run], spec) -> Tensor:
@@ -143,155 +120,74 @@ class _OffPolicy:
         self.grad_clip = first.optim.grad_clip
         self.first_update = first.collect.first_update
         self.warmup = first.collect.init_random_frames
-        apt = all(isinstance(run.loss, APTLoss) for run in runs)
-        self.source_warmup = first.collect.source_frames if apt else 0  # others: all random
-        self.warmup_sources = runs[0].loss.num_sources if apt else 0
-        self.random_probe = apt and first.collect.random_probe  # random actions: candidate S
-        probe = first.collect.source_probe_frames
-        probing = (self.warmup_sources, self.source_warmup, probe, self.random_probe)
-        probed = probed_candidates(*probing)
-        if why := probes_do_not_fit(*probing):
-            warnings.warn(why, stacklevel=2)
-        self.source_probe = probe if probed else None
-        self.warmup_candidates = probed or self.warmup_sources
         self.spec = runs[0].env.action_spec
         self._batch_frames = 0  # frames acted in the batch being collected
 
     def warming_up(self) -> bool:
         return self.runs[0].frames < self.warmup
 
-    def _warmup_block(self, frame: int) -> int | None:
-        """The source that acts at frame `frame` of the warm-up's `source_frames`: with S
-        sources, S equal blocks, source 0 first; with probes (`source_probe_frames`), one probe
-        per candidate (the sources, then random actions as candidate S where `random_probe`),
-        then None: each run's best candidate by its probes (`_warmup_source`)."""
-        if self.source_probe is None:
-            return frame * self.warmup_sources // self.source_warmup
-        block = frame // self.source_probe
-        return block if block < self.warmup_candidates else None
-
-    def _warmup_source(self, run: Run, frame: int) -> int:
-        """`_warmup_block` for one run: after the probes, its best candidate
-        (`_best_candidate`), chosen at the first frame after them and kept in
-        `run.warmup_actor` (saved with the run)."""
-        block = self._warmup_block(frame)
-        if block is not None:
-            return block
-        if frame == self.warmup_candidates * self.source_probe:
-            run.warmup_actor = self._best_candidate(run)
-        return run.warmup_actor
-
-    def _best_candidate(self, run: Run) -> int:
-        """The source of the largest probe reward per step (`EpisodeLedger.best_source`), or
-        S (random actions, `random_probe`) where those earned more per step."""
-        best = run.ledger.best_source()
-        if self.random_probe:
-            rate = run.ledger.reward_rate(source_actor_name(best))
-            if run.ledger.reward_rate("random") > rate:
-                return self.warmup_sources
-        return best
-
     def warmup_actions(self, tensordict: TensorDictBase) -> Tensor:
-        """The warm-up's actions [K, A]: APT-RL's source actor mu_psi for the first
-        `source_frames` frames (sampled, before any update), then uniform in the box. With
-        several sources, each acts for one block of those frames, or a probe then the best
-        (`_warmup_source`), each block or probe from a reset (`ends_episodes`)."""
-        frames = self.runs[0].frames + self._batch_frames
+        """The warm-up's actions [K, A]: each run's `ActorChoice` names the actor of the frame
+        (`WarmupSchedule`): a source actor mu_psi (sampled, before any update) or uniform
+        random actions in the box."""
+        frame = self.runs[0].frames + self._batch_frames
         self._batch_frames += 1
-        if frames >= self.source_warmup:
-            for run in self.runs:
-                run.ledger.acted("random")
-            return random_actions(self.runs, self.spec)
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td in zip(self.runs, tensordict.unbind(0), strict=True):
-                i = self._warmup_source(run, frames)
-                if i == self.warmup_sources:  # random actions' probe, or the rest they won
-                    run.ledger.acted("random")
+                i = source_index(run.choice.act(frame, False))
+                if i is None:  # random actions
                     actions.append(random_actions([run], self.spec)[0])
                     continue
-                run.ledger.acted(source_actor_name(i))
                 with run.rng.active():
                     source = run.loss.source_actors[i]
                     actions.append(source(td.to(run.device))["action"].cpu())
         return torch.stack(actions)
 
-    def choose_actors(self, tensordict: TensorDictBase) -> Tensor:
-        """After the warm-up: which runs' source actor acts this frame [K] (bool). Each run
-        chooses at its episodes' starts (`Run.choose_behaviour`, `collector.behaviour`); an
-        env without `is_init` (no `InitTracker`) chooses at every frame."""
+    def choose_actors(self, tensordict: TensorDictBase) -> list[int | None]:
+        """After the warm-up: the actor of each run in this frame, as a source index, or None
+        for the target actor. Each run's `ActorChoice` chooses at its episodes' starts; an env
+        without `is_init` (no `InitTracker`) chooses at every frame."""
+        frame = self.runs[0].frames + self._batch_frames
+        self._batch_frames += 1
         is_init = tensordict.get("is_init", None)
-        for k, run in enumerate(self.runs):
-            if is_init is None or bool(is_init[k].any()):
-                run.choose_behaviour()
-            run.count_acting()
-            run.ledger.acted(run.acting_name)
-        return torch.tensor([run.acting_source for run in self.runs])
+        return [
+            source_index(run.choice.act(frame, is_init is None or bool(is_init[k].any())))
+            for k, run in enumerate(self.runs)
+        ]
 
     def edit_losses(self, edit: Callable[[], bool]) -> None:
         """Run `edit` on the runs' torchrl losses, which hold the weights on this path; `edit`
         says whether it changed any (the fused path then reads them back)."""
         edit()
 
-    def start_from_source(self) -> None:
-        """Before the first update round: each run whose `init_target` asks for it
-        (`Run.starts_from_source`) gets its source actor's weights in its target actor and,
-        where the source has its own critic, that critic's (and its delayed copy's) in the
-        target critic (`copy_source_into_target`)."""
-        if self.runs[0].updates or all(r.settings.init_target == "scratch" for r in self.runs):
-            return
-
-        def copy() -> bool:
-            copied = False
-            for run in self.runs:
-                if run.starts_from_source():
-                    copy_source_into_target(run.loss)
-                    copied = True
-            return copied
-
-        self.edit_losses(copy)
-
     def keep_sources(self) -> None:
-        """Before an update round: each run's `SourceFloor` (`RunSettings.source_floor`)
+        """Before an update round: each run's `SourceFloor` (`ChoiceSettings.source_floor`)
         reviews the sources' whole training episodes since the last round, keeping a source's
         best weights and putting them back below its floor."""
-        due = [run for run in self.runs if run.source_floor and run.source_floor.due(run.ledger)]
+        due = [run for run in self.runs if run.choice.floor_due()]
         if due:
             self.edit_losses(
-                lambda: any(
-                    [run.source_floor.review(run.ledger, run.loss, run.updates > 0) for run in due]
-                )
+                lambda: any([run.choice.keep_sources(run.loss, run.updates > 0) for run in due])
             )
 
     def source_rate_gaps(self) -> Tensor:
-        """Each run's `EpisodeLedger.source_rate_gap` [K] (several sources: [S, K]), for
+        """Each run's `ActorChoice.source_rate_gaps` [K] (several sources: [S, K]), for
         `APTLoss`'s return guard."""
-        sources = getattr(self.runs[0].loss, "num_sources", 1)
-        gaps = torch.tensor(
-            [[run.ledger.source_rate_gap(i) for run in self.runs] for i in range(sources)]
-        )
-        return gaps[0] if sources == 1 else gaps
+        gaps = torch.tensor([run.choice.source_rate_gaps() for run in self.runs]).T
+        return gaps[0] if len(gaps) == 1 else gaps
 
     def ends_episodes(self) -> bool:
-        """With several warm-up candidates (sources, or a random probe): True where the next
-        warm-up frame starts another block or probe, so that the driver truncates the runs'
-        episodes there and every block or probe starts from a reset (with probes, the warm-up's
-        end too). A source's warm-up reward rate (`EpisodeLedger`), which picks the deployed
-        source, is then measured from the states that source meets alone, not from the gait
-        the previous source left (which made a helpful source earn less than random actions on
-        one seed). One source without probes: never (its block is the episode's start)."""
-        frame = self.runs[0].frames + self._batch_frames  # the next frame, in the warm-up
-        warmup_acted = self._batch_frames > 0  # this batch's last frame was the warm-up's
-        if self.warmup_candidates < 2 or not warmup_acted or not 0 < frame <= self.source_warmup:
-            return False
-        if frame == self.source_warmup:  # with probes the best source's last episode ends with
-            return self.source_probe is not None  # its frames: the next actor starts afresh
-        return self._warmup_block(frame) != self._warmup_block(frame - 1)
+        """True where the next warm-up frame starts another block or probe of the sources
+        (`WarmupSchedule.ends_block`), so that the driver truncates the runs' episodes there."""
+        frame = self.runs[0].frames + self._batch_frames  # the next frame
+        warmup_acted = self._batch_frames > 0 and frame <= self.warmup  # this batch's last one
+        return warmup_acted and self.runs[0].choice.ends_episodes(frame)
 
     def observe(self, batch: TensorDictBase) -> None:
         self._batch_frames = 0
         for run, run_batch in zip(self.runs, batch.unbind(0), strict=True):
-            run.episodes_ended(run.ledger.observe(run_batch))
+            run.choice.observe(run_batch)
             run.buffer.extend(run_batch.to(run.device))
 
 
@@ -328,14 +224,13 @@ class EagerUpdater(_OffPolicy):
         actions = []
         with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
             for run, td, source in zip(self.runs, tensordict.unbind(0), sources, strict=True):
-                actor = run.loss.source_actors[run.acting_index] if source else run.actor
+                actor = run.actor if source is None else run.loss.source_actors[source]
                 with drawing_from(run.generator):  # the fused path's `random_normal`
                     actions.append(actor(td.to(run.device))["action"].cpu())
         tensordict["action"] = torch.stack(actions)
         return tensordict
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
-        self.start_from_source()
         self.keep_sources()
         out = []
         gaps = self.source_rate_gaps()
@@ -459,14 +354,14 @@ class FusedUpdater(_OffPolicy):
         if self.warming_up():
             tensordict["action"] = self.warmup_actions(tensordict)
             return tensordict
-        fused, sources = self.fused, self.choose_actors(tensordict)
+        fused, chosen = self.fused, self.choose_actors(tensordict)
         obs = tensordict["observation"].to(self.device).unsqueeze(1)  # [K, 1, obs]
         net_out = fused.actor(obs)
-        if sources.any():  # `collector.behaviour="worth"`: these runs' sources act
-            indices = torch.tensor([run.acting_index for run in self.runs])
+        if any(i is not None for i in chosen):  # these runs' sources act
+            indices = torch.tensor([i or 0 for i in chosen])
             source_out = fused.source_outputs(obs)[indices, torch.arange(len(self.runs))]
-            sources = sources.to(self.device).view(-1, 1, 1)
-            net_out = torch.where(sources, source_out, net_out)
+            sources = torch.tensor([i is not None for i in chosen], device=self.device)
+            net_out = torch.where(sources.view(-1, 1, 1), source_out, net_out)
         loc, scale = fused.head(net_out)
         noise = random_normal(self.runs, loc.shape[-1:]).to(loc.device)
         action = F.tanh_normal_action(
@@ -483,7 +378,6 @@ class FusedUpdater(_OffPolicy):
 
     def update(self, safe_point: Callable[[], None] = lambda: None) -> list[TensorDictBase]:
         if self.fused.apt:
-            self.start_from_source()
             self.keep_sources()
             self.fused.source_rate_gap.copy_(self.source_rate_gaps())
         total = None

@@ -15,7 +15,6 @@ loss:
   beta: advantage         # "advantage" (eq:adv) or a float (fixed beta, Fig. 6)
   advantage: worth        # worth (each actor's soft value under its own critic; design
                           # section 13) | soft (eq:adv, the paper) | q (eq:adv_old) | authors
-                          # | improvement (both actions under the source's critic; section 22)
   j2: cross_entropy       # cross_entropy (paper: -log pi(a_mu|s)) | bce (authors' code)
   beta_reduction: batch   # batch (one beta per step) | sample
   beta_max: 100.0         # upper clip of beta_t = exp(A_S - A_T)
@@ -26,13 +25,10 @@ loss:
                           # 20) | shared (the target actor's alpha, eq:sac_loss, the paper)
   source_critic: own      # own: its pretrained critic, trained on target data (keeps the
                           # source alive; docs/design.md) | shared: the target critic (paper)
-  source_update_start: 0  # J1(psi) starts after this many updates (delayed source update)
   return_guard: true      # beta <= exp(the source's measured reward per step minus the
                           # target actor's) (design section 13) | false
   update_order: parallel  # parallel: one step on all terms (Algorithm 1) | sequential: the
                           # authors' order, source critic, source actor, critic, actor
-  source_choice: all      # several sources: all (sum of beta_i * J2_i) | cup (per state,
-                          # only the source worth most, where it is worth more than pi)
 optim:
   source_lr: 3.0e-4       # alpha_S of Algorithm 1
 tau:                      # relative transfer performance against scratch SAC
@@ -55,42 +51,20 @@ collector:
   random_probe: true      # random actions probed too (one source as well), playing the
                           # rest if they earn more per step than every source (design 21)
                           # | false: the sources' probes only
-  behaviour: worth        # who acts after the warm-up: worth (at each episode's start, the
-                          # source if A_S - A_T > 0) | guarded (worth, and the source
-                          # earned at least the target actor's reward per step) | target
-                          # (pi_phi, the paper) | returns (the actor of the larger last whole
-                          # training episode's return; design section 22)
-  refresh_frames: 5000    # behaviour=returns: an actor idle this many frames plays an episode
-deploy: returns           # the policy handed to the user (eval_return, checkpoint): returns
-                          # (the source while its recent training frames earned at least the
-                          # target actor's reward per step) | target (the paper) | worth (the
-                          # source while A_S - A_T > 0) | episodes (the source while its last
-                          # whole training episode returned at least the target actor's;
-                          # design section 22); both actors are logged
-deploy_refresh_frames: null # deploy=returns: a deployed source that has not acted for this
-                          # many frames plays the next training episode, so its evidence is of
-                          # its current weights (design section 22) | null: off
-init_target: scratch      # the target actor at the first update: scratch (the paper) | source
-                          # (a copy of the source actor, and of its own critic) | guarded (the
-                          # source if its warm-up frames earned at least the random ones' reward
-                          # per step, else scratch)
+choice:                   # who acts after the warm-up and who is deployed (aptrl_torchrl.actor_choice)
+  rule: worth             # worth (the source acts from an episode's start while the critics'
+                          # A_S - A_T > 0, and is deployed while its recent training frames
+                          # earned at least the target actor's reward per step; design 13)
+                          # | evidence (by fresh training returns; design 25) | target (pi_phi
+                          # acts and is deployed: the paper, the authors)
+  max_age: 5000           # evidence: updates a training episode's return stays evidence of
+                          # its actor; an actor with none fresher plays the next episode
+  z: 1.0                  # evidence: the deployed actor has the largest mean fresh return
+                          # minus z standard errors
 source_floor: true        # put a source's best weights back after a training episode that
                           # earned less per step than its unchanged first one, so the source
                           # update cannot leave it worse than it came (design section 18)
                           # | false (the paper: the source update unchecked)
-source_floor_critic: trained # the source critic that comes back with its best actor: trained
-                          # (the best episode's after updates began; before, the actor comes
-                          # back alone and its critic keeps what it learnt; design section 19)
-                          # | best (that episode's, even the untrained one of the warm-up)
-rate_reference: sources   # what a source's reward per step is measured against (return guard,
-                          # deploy=returns, behaviour=guarded) before the target actor or random
-                          # actions played: sources (the best other source's; design section
-                          # 20) | none (nothing: unchecked until then)
-evidence:                 # collector.behaviour=evidence, deploy=evidence (EvidenceChoice):
-  max_age: 5000           # updates a training episode's return stays evidence of its actor;
-                          # an actor with none fresher plays the next episode
-  z: 1.0                  # the deployed actor: the largest mean fresh return minus z
-                          # standard errors
 eval:
   interval: 2000          # frames between evaluations
 

@@ -22,8 +22,7 @@ from aptrl_torchrl.run import (
     SACSettings,
 )
 from aptrl_torchrl.run.loggers import BACKENDS
-from aptrl_torchrl.run.saved_config import source_frames, with_options_before
-from aptrl_torchrl.run.settings import FLOOR_CRITIC_BEFORE_OPTION
+from aptrl_torchrl.run.settings import ChoiceSettings
 from aptrl_torchrl.tasks import get_task, register_tasks
 
 # APTLoss options under `loss:` (trainers/config/apt.yaml)
@@ -36,10 +35,8 @@ APT_OPTIONS = (
     "sync_source",
     "source_alpha",
     "source_critic",
-    "source_update_start",
     "return_guard",
     "update_order",
-    "source_choice",
 )
 
 
@@ -111,15 +108,10 @@ def run_settings(
     actor_choice: bool = False,
 ) -> RunSettings:
     """The off-policy scripts' `RunSettings` for one seed; `actor_choice`: an APT-RL run, which
-    takes `collector.behaviour`, `deploy`, `init_target` and `source_floor` (with
-    `source_floor_critic`; its scratch
-    sibling keeps the target actor, from scratch); a saved config that predates one of them
-    ran with its `OPTIONS_BEFORE` value."""
+    takes `choice` and `source_floor` and the warm-up's source frames and probes (its scratch
+    sibling keeps the target actor, from scratch, and a random warm-up)."""
     optim = cfg.optim
-    apt = with_options_before(cfg) if actor_choice else None
-    behaviour = apt.collector.behaviour if apt else "target"
-    evidence = OmegaConf.select(apt, "evidence") if apt else None
-    evidence = evidence or OmegaConf.create({"max_age": 5000, "z": 1.0})
+    apt = cfg if actor_choice else None
     return RunSettings(
         task=cfg.task,
         seed=seed,
@@ -133,8 +125,6 @@ def run_settings(
             source_frames=source_frames(cfg.collector),
             source_probe_frames=apt.collector.source_probe_frames if apt else None,
             random_probe=bool(apt.collector.random_probe) if apt else False,
-            behaviour=behaviour,
-            refresh_frames=apt.collector.refresh_frames if apt else 5000,
         ),
         optim=OptimSettings(
             lr=optim.lr,
@@ -149,15 +139,24 @@ def run_settings(
         eval=eval_settings(cfg),
         log=LogSettings(cfg.log_interval, cfg.wandb.mode, cfg.wandb.project),
         tracked=tuple(tracked),
-        deploy=apt.deploy if apt else "target",
-        deploy_refresh_frames=apt.deploy_refresh_frames if apt else None,
-        init_target=apt.init_target if apt else "scratch",
-        source_floor=bool(apt.source_floor) if apt else False,
-        source_floor_critic=apt.source_floor_critic if apt else FLOOR_CRITIC_BEFORE_OPTION,
-        rate_reference=apt.rate_reference if apt else "sources",
-        evidence_max_age=evidence.max_age,
-        evidence_z=evidence.z,
+        choice=choice_settings(cfg) if apt else ChoiceSettings(),
     )
+
+
+def choice_settings(cfg: DictConfig) -> ChoiceSettings:
+    """APT-RL's `ChoiceSettings` from `choice` and `source_floor` (trainers/config/apt.yaml)."""
+    choice = cfg.choice
+    return ChoiceSettings(
+        rule=choice.rule, source_floor=bool(cfg.source_floor), max_age=choice.max_age, z=choice.z
+    )
+
+
+def source_frames(collector: DictConfig) -> int:
+    """APT-RL's warm-up frames that act with the source actor (the first ones):
+    `collector.source_frames`, null for half of `init_random_frames`; 0 where the script has
+    no such key (SAC, fine-tuning)."""
+    frames = collector.get("source_frames", 0)
+    return collector.init_random_frames // 2 if frames is None else int(frames)
 
 
 def eval_settings(cfg: DictConfig) -> EvalSettings:
@@ -188,7 +187,7 @@ def source_path(cfg: DictConfig) -> Path:
 
 def apt_options(cfg: DictConfig) -> dict[str, Any]:
     """`APTLoss` options from the `loss` section."""
-    loss = with_options_before(cfg).loss
+    loss = cfg.loss
     beta = loss.beta
     return {"beta": beta if beta == "advantage" else float(beta)} | {
         key: loss[key] for key in APT_OPTIONS

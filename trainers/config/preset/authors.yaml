@@ -20,9 +20,8 @@ collector:
   source_frames: 0        # their warm-up acts at random throughout
   source_probe_frames: null # several sources: one equal block each
   random_probe: false     # no random-action probe
-  behaviour: target       # their target actor acts ...
-deploy: target            # ... and is the policy they report
-init_target: scratch      # their target actor starts from scratch
+choice:
+  rule: target            # their target actor acts and is the policy they report
 source_floor: false       # their source update runs unchecked
 eval:
   interval: 1000

@@ -18,7 +18,6 @@ collector:
   source_frames: 0
   source_probe_frames: null # several sources: one equal block each
   random_probe: false     # no random-action probe
-  behaviour: target
-deploy: target
-init_target: scratch
+choice:
+  rule: target            # the target actor acts and is deployed
 source_floor: false

@@ -14,13 +14,13 @@ section 18). The floor bounds that damage with training data only:
   a whole episode after updates began;
 - after each later whole training episode of source i that earned more per step than any
   before, its weights (actor, and its own critic with that critic's delayed copy) are kept;
-  with ``critic="trained"`` the critic only once updates have begun: a critic kept from the
-  warm-up is the untrained one, and putting it back would have the actor follow an
-  untrained critic again;
+  the critic only once updates have begun: a critic kept from the warm-up is the untrained
+  one, and putting it back would have the actor follow an untrained critic again (design
+  section 19);
 - after one that earned less per step than the floor, the kept weights are put back.
 
 A source that never plays a whole training episode (the target actor acts throughout,
-`collector.behaviour="target"`) is never reviewed. The weights kept are those at the end of
+``choice.rule="target"``) is never reviewed. The weights kept are those at the end of
 the best episode, the closest to the weights that played it that the run holds; the
 optimiser's moments are not put back.
 """
@@ -34,8 +34,8 @@ from typing import Any
 import torch
 from tensordict import TensorDict
 
-from .episodes import EpisodeLedger, source_actor_name
-from .settings import FLOOR_CRITICS, _choice
+from .ledger import EpisodeLedger
+from .names import source_name
 
 KINDS_WITH_OWN_CRITIC = ("actor", "qvalue", "target_qvalue")
 
@@ -57,22 +57,19 @@ class SourceFloor:
     copies its weights into the losses first); `review` acts on the loss and says whether it
     put weights back."""
 
-    def __init__(self, sources: int, critic: str = "trained") -> None:
-        _choice("critic", critic, FLOOR_CRITICS)
+    def __init__(self, sources: int) -> None:
         self.kept = [_Kept() for _ in range(sources)]
-        self.critic = critic
 
     def _new_episode(self, ledger: EpisodeLedger, i: int) -> bool:
-        return ledger.episodes.get(source_actor_name(i), 0) > self.kept[i].episodes
+        return ledger.episodes.get(source_name(i), 0) > self.kept[i].episodes
 
     def due(self, ledger: EpisodeLedger) -> bool:
         """A source finished a whole training episode since the last review."""
         return any(self._new_episode(ledger, i) for i in range(len(self.kept)))
 
     def _kinds(self, loss, updated: bool) -> tuple[str, ...]:
-        """What is kept now: the actor, and its own critic unless it is untrained and
-        ``critic="trained"``."""
-        keeps_critic = loss.own_source_critic and (updated or self.critic == "best")
+        """What is kept now: the actor, and its own critic once it has been trained."""
+        keeps_critic = loss.own_source_critic and updated
         return KINDS_WITH_OWN_CRITIC if keeps_critic else ("actor",)
 
     @torch.no_grad()
@@ -84,8 +81,8 @@ class SourceFloor:
         for i, kept in enumerate(self.kept):
             if not self._new_episode(ledger, i):
                 continue
-            kept.episodes = ledger.episodes[source_actor_name(i)]
-            rate = ledger.last_episode_rate(source_actor_name(i))
+            kept.episodes = ledger.episodes[source_name(i)]
+            rate = ledger.last_episode_rate(source_name(i))
             if math.isnan(kept.floor):
                 kept.floor = rate
             if rate < kept.floor and kept.weights:

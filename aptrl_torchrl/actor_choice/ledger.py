@@ -11,12 +11,9 @@ from typing import Any
 
 from tensordict import TensorDictBase
 
+from .names import source_name
+
 ACTORS = ("source", "target", "random")
-
-
-def source_actor_name(i: int) -> str:
-    """The ledger's name of source `i`: ``source`` (source 0), ``source<i>`` (i > 0)."""
-    return "source" if i == 0 else f"source{i}"
 
 
 class EpisodeLedger:
@@ -27,13 +24,12 @@ class EpisodeLedger:
 
     Episodes that changed actor midway (e.g. across the end of the warm-up) have no return;
     their frames still count for the reward rates. With `sources` > 1 the actors are
-    ``source`` (source 0), ``source1``, ... (`source_actor_name`), ``target`` and ``random``.
+    ``source`` (source 0), ``source1``, ... (`names.source_name`), ``target`` and ``random``.
     """
 
-    def __init__(self, window: int = 1000, sources: int = 1, compare_sources: bool = True) -> None:
-        self.actors = (*(source_actor_name(i) for i in range(sources)), *ACTORS[1:])
+    def __init__(self, window: int = 1000, sources: int = 1) -> None:
+        self.actors = (*(source_name(i) for i in range(sources)), *ACTORS[1:])
         self.sources = sources
-        self.compare_sources = compare_sources  # `source_rate_gap`'s last reference
         self._pending: list[str] = []  # this batch's actors, frame by frame
         self._episode: str | None = None  # the actor of the running episode, or "mixed"
         self.returns: dict[str, float] = {}
@@ -42,7 +38,6 @@ class EpisodeLedger:
         self.episode_rates: dict[str, float] = {}
         self._steps = 0  # frames of the running episode
         self.frames = 0  # frames observed
-        self.last_frame: dict[str, int] = {}  # each actor's last observed frame (1-based)
         self.window = window
         self.rewards: dict[str, deque] = {a: deque(maxlen=window) for a in self.actors}
 
@@ -69,7 +64,6 @@ class EpisodeLedger:
         frames = zip(self._pending, starts, dones, totals, rewards, strict=True)
         for actor, start, done, total, reward in frames:
             self.frames += 1
-            self.last_frame[actor] = self.frames
             self.rewards[actor].append(reward)
             if start:
                 self._episode, self._steps = actor, 0
@@ -85,16 +79,6 @@ class EpisodeLedger:
                 self._episode = None
         self._pending.clear()
         return ended
-
-    def frames_since(self, actor: str) -> float:
-        """Frames observed since `actor` last acted (inf if it never did)."""
-        last = self.last_frame.get(actor)
-        return math.inf if last is None else self.frames - last
-
-    def forget_rate(self, actor: str) -> None:
-        """Drop `actor`'s reward window, so that its `reward_rate` measures only what it earns
-        from now on (its weights changed since those frames)."""
-        self.rewards[actor].clear()
 
     def last_return(self, actor: str) -> float:
         """The return of `actor`'s last whole training episode (NaN before one)."""
@@ -112,9 +96,8 @@ class EpisodeLedger:
     def source_rate_gap(self, source: int = 0) -> float:
         """Source `source`'s reward rate minus the target actor's; before the target actor
         acted, the random warm-up's; before either (a warm-up the sources played throughout),
-        the best other source's (`compare_sources`; else none). +inf without evidence on
-        either side."""
-        rate = self.reward_rate(source_actor_name(source))
+        the best other source's. +inf without evidence on either side."""
+        rate = self.reward_rate(source_name(source))
         gap = rate - self._reference_rate(source)
         return math.inf if math.isnan(gap) else gap
 
@@ -123,12 +106,10 @@ class EpisodeLedger:
         for actor in ("target", "random"):
             if self.rewards[actor]:
                 return self.reward_rate(actor)
-        if not self.compare_sources:
-            return math.nan
         others = [
-            self.reward_rate(source_actor_name(i))
+            self.reward_rate(source_name(i))
             for i in range(self.sources)
-            if i != source and self.rewards[source_actor_name(i)]
+            if i != source and self.rewards[source_name(i)]
         ]
         return max(others) if others else math.nan
 
@@ -136,15 +117,9 @@ class EpisodeLedger:
         """The source with the largest `measure` (an actor's name to a number, NaN without
         evidence; default: `reward_rate`), source 0 without evidence."""
         measure = self.reward_rate if measure is None else measure
-        values = [measure(source_actor_name(i)) for i in range(self.sources)]
+        values = [measure(source_name(i)) for i in range(self.sources)]
         known = [(value, -i) for i, value in enumerate(values) if not math.isnan(value)]
         return -max(known)[1] if known else 0
-
-    def source_returned_more(self, source: int) -> bool:
-        """Source `source`'s last whole training episode returned at least the target actor's
-        last one, or the target actor has none (`deploy="episodes"`, `behaviour="returns"`)."""
-        target = self.last_return("target")
-        return math.isnan(target) or self.last_return(source_actor_name(source)) >= target
 
     def source_earns_more(self, source: int | None = None) -> bool:
         """Source `source` (None: `best_source`) earned at least the other actor's reward per
@@ -161,18 +136,13 @@ class EpisodeLedger:
             "episode_rates": dict(self.episode_rates),
             "steps": self._steps,
             "frames": self.frames,
-            "last_frame": dict(self.last_frame),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self._episode, self.returns = state["episode"], dict(state["returns"])
-        self.episodes = dict(state.get("episodes", {}))  # resume files from before they were
-        self.episode_rates = dict(state.get("episode_rates", {}))  # kept hold none
-        self._steps = state.get("steps", 0)
-        # resume files from before the ledger counted frames: an actor with frames acted "now"
-        acted_now = {a: 0 for a, rewards in state.get("rewards", {}).items() if rewards}
-        self.frames = state.get("frames", 0)
-        self.last_frame = dict(state.get("last_frame", acted_now))
-        for actor, rewards in state.get("rewards", {}).items():
+        self.episodes = dict(state["episodes"])
+        self.episode_rates = dict(state["episode_rates"])
+        self._steps, self.frames = state["steps"], state["frames"]
+        for actor, rewards in state["rewards"].items():
             self.rewards[actor] = deque(rewards, maxlen=self.window)
         self._pending.clear()

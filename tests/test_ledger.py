@@ -8,7 +8,7 @@ import pytest
 import torch
 from tensordict import TensorDict
 
-from aptrl_torchrl.run.episodes import EpisodeLedger
+from aptrl_torchrl.actor_choice import EpisodeLedger
 
 
 def frames(starts, dones, totals) -> TensorDict:
@@ -106,30 +106,3 @@ def test_without_target_or_random_frames_each_source_is_measured_against_the_bes
     alone.acted("source")
     alone.observe(frames([1], [0], [-14]))
     assert alone.source_rate_gap() == math.inf
-    unchecked = EpisodeLedger(window=4, sources=2, compare_sources=False)  # rate_reference=none
-    for actor in ["source", "source1"]:
-        unchecked.acted(actor)
-    batch = frames([1, 1], [1, 1], [-14, 14])
-    batch["next", "reward"] = torch.tensor([-14.0, 14.0]).view(2, 1)
-    unchecked.observe(batch)
-    assert unchecked.source_rate_gap(0) == unchecked.source_rate_gap(1) == math.inf
-
-
-def test_frames_since_an_actor_acted_and_forgetting_its_rate():
-    ledger = EpisodeLedger()
-    assert ledger.frames_since("source") == math.inf
-    for actor in ["source", "source", "target", "target", "target"]:
-        ledger.acted(actor)
-    batch = frames([1, 0, 0, 0, 0], [0] * 5, [1, 2, 3, 4, 5])
-    batch["next", "reward"] = torch.tensor([4.0, 4.0, 1.0, 1.0, 1.0]).view(5, 1)
-    ledger.observe(batch)
-    assert (ledger.frames_since("source"), ledger.frames_since("target")) == (3, 0)
-    again = EpisodeLedger()
-    again.load_state_dict(ledger.state_dict())
-    assert again.frames_since("source") == 3
-    ledger.forget_rate("source")
-    assert math.isnan(ledger.reward_rate("source")) and ledger.reward_rate("target") == 1
-    old = ledger.state_dict()  # a resume file from before the ledger counted frames
-    del old["frames"], old["last_frame"]
-    again.load_state_dict(old)
-    assert again.frames_since("target") == 0 and again.frames_since("random") == math.inf

@@ -1,0 +1,16 @@
+"""The names of a run's actors: ``target`` (pi_phi), ``source`` (source 0, mu_psi),
+``source<i>`` (source i > 0) and ``random`` (the warm-up's uniform actions)."""
+
+from __future__ import annotations
+
+
+def source_name(i: int) -> str:
+    """The name of source `i`: ``source`` (source 0), ``source<i>`` (i > 0)."""
+    return "source" if i == 0 else f"source{i}"
+
+
+def source_index(actor: str) -> int | None:
+    """The source index of a name of `source_name`; None for ``target`` and ``random``."""
+    if actor in ("target", "random"):
+        return None
+    return 0 if actor == "source" else int(actor.removeprefix("source"))
