@@ -381,6 +381,7 @@ def test_the_deployed_policy_is_the_source_while_it_earns_more(tmp_path):
     )
     for rewards, deployed in cases:
         run.choice.ledger = EpisodeLedger()
+        run.choice.ledger.frames = len(rewards)  # frames observed: the rule decides
         for actor, reward in rewards.items():
             run.choice.ledger.rewards[actor].append(reward)
         row = run.evaluate(target, source)

@@ -11,17 +11,30 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def short_loop(code: str, frames: int) -> str:
+    """The README's loop on `frames` frames, a 100-frame warm-up and 20-step episodes."""
+    code = code.replace("total_frames=20_000", f"total_frames={frames}")
+    code = code.replace("2_000", "100")
+    env = 'env = make_env("halfcheetah/damping/T1", seed=0)'
+    short = f"{env}\nfrom torchrl.envs import StepCounter\nenv.append_transform(StepCounter(20))"
+    return code.replace(env, short)
+
+
 def test_readme_loop_runs(monkeypatch, capsys):
     text = (ROOT / "README.md").read_text()
     code = next(b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "APTLoss(" in b)
-    code = code.replace("total_frames=20_000", "total_frames=150")
-    code = code.replace("init_random_frames=5_000", "init_random_frames=100")
-    code = code.replace("total_frames=1_000", "total_frames=100")
+    code = short_loop(code, frames=300)
     monkeypatch.chdir(ROOT)
+    namespace: dict = {}
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        exec(compile(code, "README.md", "exec"), {})
-    assert "beta=" in capsys.readouterr().out
+        exec(compile(code, "README.md", "exec"), namespace)
+    printed = capsys.readouterr().out
+    assert "beta=" in printed and "deployed=" in printed
+    choice = namespace["choice"]  # the source warmed up; the target actor played after it
+    assert choice.ledger.episodes.get("source", 0) >= 1
+    assert "acting=target" in printed  # measured once the warm-up ended
+    assert namespace["deployed"] is namespace["policy"].actor(choice.deployed())
     loud = [w for w in caught if issubclass(w.category, FutureWarning)]  # shown by default
     loud += [w for w in caught if "aptrl_torchrl" in str(w.filename)]
     assert not loud, [str(w.message)[:200] for w in loud]
@@ -52,9 +65,7 @@ def test_readme_several_sources_snippet_runs(monkeypatch, capsys):
     text = (ROOT / "README.md").read_text()
     blocks = [b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "APTLoss(" in b]
     loop, several = blocks[0], next(b for b in blocks if "sources = [" in b)
-    loop = loop.replace("total_frames=20_000", "total_frames=100")
-    loop = loop.replace("init_random_frames=5_000", "init_random_frames=100")
-    loop = loop.replace("total_frames=1_000", "total_frames=100")
+    loop = short_loop(loop, frames=150)
     monkeypatch.chdir(ROOT)
     namespace: dict = {}
     exec(compile(loop + several, "README.md", "exec"), namespace)

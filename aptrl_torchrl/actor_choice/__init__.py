@@ -13,12 +13,15 @@ from .choices import (
 )
 from .evidence import Episode, EpisodeEvidence
 from .ledger import EpisodeLedger
+from .loops import ActorChoiceHook, ChosenActor
 from .names import source_index, source_name
 from .source_floor import SourceFloor
 from .warmup import WarmupSchedule, probed_candidates, probes_do_not_fit
 
 __all__ = [
     "ActorChoice",
+    "ActorChoiceHook",
+    "ChosenActor",
     "Episode",
     "EpisodeEvidence",
     "EpisodeLedger",

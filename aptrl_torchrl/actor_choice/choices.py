@@ -69,7 +69,7 @@ class ActorChoice(Protocol):
 
 class _Choice:
     """What every rule shares: the warm-up's schedule, the ledger, the floor, the counts of
-    who acted since the last evaluation. A rule implements `_episode_start`, `deployed` and
+    who acted since the last evaluation. A rule implements `_episode_start`, `_deployed` and
     optionally `_episode_ended`, `updated`, `_columns`, `_state`."""
 
     def __init__(
@@ -118,6 +118,17 @@ class _Choice:
         pass
 
     def deployed(self) -> str:
+        """The rule's actor (`_deployed`) once a training frame was observed. Before any (the
+        evaluation at frame 0), no rule has evidence: one source is deployed, the prior the
+        user brought; of several, none is known to help, and a blind pick can be the one
+        that hurts (reward T1: -14372 for the forward source, +13961 for the backward one),
+        so the target actor is, whose untrained policy returns about 0 (docs/design.md
+        section 25)."""
+        if self.ledger.frames == 0 and self.sources:
+            return "source" if self.sources == 1 else "target"
+        return self._deployed()
+
+    def _deployed(self) -> str:
         raise NotImplementedError
 
     def ends_episodes(self, frame: int) -> bool:
@@ -187,6 +198,8 @@ class TargetChoice(_Choice):
     def deployed(self) -> str:
         return "target"
 
+    _deployed = deployed
+
 
 class WorthChoice(_Choice):
     """By the critics' worth and the recent reward rates (docs/design.md sections 13, 21).
@@ -227,7 +240,7 @@ class WorthChoice(_Choice):
         acts = self.worths is not None and self.worths[i] > 0
         return source_name(i) if acts else "target"
 
-    def deployed(self) -> str:
+    def _deployed(self) -> str:
         best = self.ledger.best_source()
         return source_name(best) if self.ledger.source_earns_more(best) else "target"
 
@@ -254,8 +267,8 @@ class EvidenceChoice(_Choice):
     Who acts at an episode's start: an actor without a fresh episode (the one measured
     longest ago first, the target actor before the sources when none was), else the actor
     of the largest mean fresh return (a source before the target actor on a tie). Who is
-    deployed: the actor of the largest lower bound among those with fresh episodes; with none
-    yet (frame 0), source 0, the prior the user brought.
+    deployed: the actor of the largest lower bound among those with fresh episodes; before
+    any whole episode, source 0 (before any frame: `_Choice.deployed`).
     """
 
     def __init__(
@@ -297,9 +310,9 @@ class EvidenceChoice(_Choice):
     def lower_bounds(self) -> dict[str, float]:
         return {a: self.evidence.lower_bound(a) for a in self.candidates}
 
-    def deployed(self) -> str:
+    def _deployed(self) -> str:
         bounds = {a: b for a, b in self.lower_bounds().items() if not math.isnan(b)}
-        if not bounds:
+        if not bounds:  # frames observed, none a whole episode yet: the prior, source 0
             return self.names[0]
         return max((a for a in (*self.names, "target") if a in bounds), key=bounds.__getitem__)
 
