@@ -4,6 +4,9 @@
 # all the source's, before that the first 1000, which the finished experiments pin) and
 # updates from 2k frames, then 50 updates per 50 frames; deterministic evaluation every 1500
 # frames (APT-RL: of its source actor too).
+# Entries of finished experiments that name a retired option or preset (apt_random_warmup,
+# apt_multi_cup, apt_backward_guarded; docs/design.md section 25) run only at the commit their
+# cells' jobs.csv rows record (results/README.md).
 sac:
   script: sac
   overrides: [collector.init_random_frames=2000, eval.interval=1500]

@@ -18,11 +18,11 @@ algorithms:
   apt_evidence:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
-                collector.behaviour=evidence, deploy=evidence]
+                choice.rule=evidence]
   apt_evidence_nofloor:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
-                collector.behaviour=evidence, deploy=evidence, source_floor=false]
+                choice.rule=evidence, source_floor=false]
 grid:
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [apt_evidence]

@@ -18,11 +18,11 @@ algorithms:
   apt_evidence:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500,
-                collector.behaviour=evidence, deploy=evidence]
+                choice.rule=evidence]
   apt_evidence_nofloor:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500,
-                collector.behaviour=evidence, deploy=evidence, source_floor=false]
+                choice.rule=evidence, source_floor=false]
   apt:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500]
