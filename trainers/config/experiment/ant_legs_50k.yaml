@@ -41,3 +41,6 @@ grid:
     algorithms: [sac, finetune, apt, zeroshot]
   - tasks: [ant/legs/T1, ant/legs/T3]
     algorithms: [apt_authors]
+similarity:                 # Algorithm alg:task_sim for claim 4 on Ant (as HalfCheetah's)
+  families: [ant]
+  seeds: [0, 1, 2, 3, 4]

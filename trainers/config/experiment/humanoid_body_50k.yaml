@@ -39,3 +39,6 @@ grid:
     algorithms: [zeroshot, sac, finetune]
   - tasks: [humanoid/body/T1, humanoid/body/T4]
     algorithms: [apt_authors, apt_paper]
+similarity:                 # Algorithm alg:task_sim for claim 4 on Humanoid (as HalfCheetah's)
+  families: [humanoid]
+  seeds: [0, 1, 2, 3, 4]
