@@ -67,9 +67,7 @@ sets:
     experiments: [beta_improvement_fresh, beta_improvement_fresh_halfcheetah]
   - seeds: [1000, 1001, 1002, 1003, 1004]
     role: verdict
-    experiments: []
-    reserved_for: [choice_verdict]
+    experiments: [choice_verdict, choice_verdict_ant]  # declared; no cell has run yet
   - seeds: [1100, 1101, 1102, 1103, 1104]
     role: selection
     experiments: [choice_selection, choice_selection_ant]
-    reserved_for: [choice_selection]
