@@ -188,3 +188,28 @@ def test_before_any_frame_one_source_or_else_the_target_actor_is_deployed(rule):
         )
     )
     assert several.deployed() == "source"
+
+
+def test_the_run_curves_show_who_acted_who_was_deployed_and_why():
+    import matplotlib.pyplot as plt
+
+    from aptrl_torchrl.analysis.curves import plot_choice
+
+    rows = [
+        {"frames": 0, "source_acted": 0.0, "deployed_source": 1.0},
+        {
+            "frames": 50,
+            "source_acted": 0.8,
+            "deployed_source": 0.0,
+            "lower_bound_target": 9.0,
+            "lower_bound_source": 7.0,
+        },
+    ]
+    fig, ax = plt.subplots()
+    plot_choice(rows, ax)
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert labels == ["source acted", "source deployed"]
+    twin = fig.axes[1]
+    assert [line.get_label() for line in twin.get_lines()] == ["source", "target"]
+    assert list(twin.get_lines()[1].get_ydata()) == [9.0]
+    plt.close(fig)

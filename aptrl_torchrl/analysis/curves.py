@@ -1,5 +1,6 @@
-"""`curves.png` of a run (eval return; APT-RL's beta_t and source return; the tau baseline) and
-of the seeds of one launch (each seed and their mean)."""
+"""`curves.png` of a run (eval return; APT-RL's beta_t and source return, and its actor choice:
+who acted, who was deployed and why; the tau baseline) and of the seeds of one launch (each seed
+and their mean)."""
 
 from __future__ import annotations
 
@@ -40,10 +41,13 @@ def _sources(rows: Rows) -> list[tuple[str, str, str]]:
 def plot_run(rows: Rows, path: str | Path, title: str, baseline: Rows | None = None) -> Path:
     """Eval return over frames (APT-RL: the deployed policy's, beside its target and source
     actors', every source with several; the baseline's when given) and, for APT-RL, beta_t
-    (each source's beta_i) in a second panel."""
+    (each source's beta_i) in a second panel and the actor choice in a third (`plot_choice`)."""
     has_beta = any("beta" in r for r in rows)
-    fig, axes = plt.subplots(1, 2 if has_beta else 1, figsize=(11 if has_beta else 6, 3.6))
-    ax = axes[0] if has_beta else axes
+    has_choice = any("source_acted" in r for r in rows)
+    panels = 1 + has_beta + has_choice
+    fig, axes = plt.subplots(1, panels, figsize=(5.5 * panels, 3.6), squeeze=False)
+    axes = axes[0]
+    ax = axes[0]
     sources = _sources(rows)
     both = any("target_eval_return" in r for r in rows)
     if both:  # the actors in colour, the deployed one traced over them in black
@@ -72,10 +76,35 @@ def plot_run(rows: Rows, path: str | Path, title: str, baseline: Rows | None = N
             axes[1].plot(*_column(rows, "beta"), marker=".", color="tab:purple")
         axes[1].set_xlabel("frames")
         axes[1].set_ylabel("beta_t (mean since the last eval)")
+    if has_choice:
+        plot_choice(rows, axes[-1])
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return Path(path)
+
+
+def plot_choice(rows: Rows, ax) -> None:
+    """Who acted (the share of training frames since the last evaluation the source played),
+    who was deployed (1: a source), and, where the rule keeps them, the lower bounds on each
+    actor's fresh training returns it deployed by (`EvidenceChoice`, right axis)."""
+    ax.plot(*_column(rows, "source_acted"), marker=".", color="tab:green", label="source acted")
+    frames, deployed = _column(rows, "deployed_source")
+    ax.step(frames, deployed, where="post", color="k", ls=":", label="source deployed")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_xlabel("frames")
+    ax.set_ylabel("share of frames / deployed")
+    bounds = sorted({k for r in rows for k in r if k.startswith("lower_bound_")})
+    if bounds:
+        twin = ax.twinx()
+        colours = {"target": "tab:blue", "source": "tab:orange"}  # the return panel's
+        for key in bounds:
+            actor = key.removeprefix("lower_bound_")
+            twin.plot(*_column(rows, key), ls="--", color=colours.get(actor), label=actor)
+        twin.set_ylabel("lower bound of fresh training returns")
+        twin.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title("the actor choice")
 
 
 def plot_seeds(runs: Sequence[tuple[int, Rows]], path: str | Path, title: str) -> Path:
