@@ -47,3 +47,22 @@ def test_a_cell_gives_one_row_per_seed_and_needs_apt_columns(tmp_path):
         replay_cell(tmp_path)
     with pytest.raises(FileNotFoundError):
         replay_cell(tmp_path / "none")
+
+
+def test_the_shortfall_is_the_better_actors_auc_less_the_deployed_ones_after_frame_0():
+    """Frames 0, 10, 20: the better actor 5 then 8 (frame 0 dropped), the deployed 5 then 4:
+    trapezoid AUCs 6.5 and 4.5, a shortfall of 2 (2/6.5), one evaluation deploying worse."""
+    from aptrl_torchrl.analysis.deployment_replay import deployment_shortfall
+
+    metrics = pd.DataFrame(
+        {
+            "frames": [0, 10, 20],
+            "eval_return": [100.0, 5.0, 4.0],
+            "target_eval_return": [0.0, 5.0, 8.0],
+            "source_eval_return": [100.0, 3.0, 4.0],
+        }
+    )
+    out = deployment_shortfall(metrics)
+    assert (out["better_auc"], out["deployed_auc"], out["shortfall"]) == (6.5, 4.5, 2.0)
+    assert out["shortfall_share"] == pytest.approx(2 / 6.5)
+    assert (out["worse_deployed"], out["evaluations"]) == (1, 2)

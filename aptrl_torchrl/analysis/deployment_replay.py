@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from aptrl_torchrl.analysis.measures import Curve, area_under_curve
+
 REPLAYED_COLUMNS = (
     "deployed_source",
     "source_eval_return",
@@ -61,3 +63,31 @@ def replay_cell(folder: Path) -> pd.DataFrame:
     if not rows:
         raise FileNotFoundError(f"no seed*/metrics.csv under {folder}.")
     return pd.DataFrame(rows).T
+
+
+def better_actor_returns(metrics: pd.DataFrame) -> pd.Series:
+    """Per evaluation row, the better of the run's actors' returns (the target actor and
+    every source): what deploying with hindsight would give (evaluations only measure)."""
+    columns = [c for c in metrics.columns if c.startswith("source") and c.endswith("_eval_return")]
+    return metrics[["target_eval_return", *columns]].max(axis=1)
+
+
+def deployment_shortfall(metrics: pd.DataFrame) -> dict[str, float]:
+    """The better actor's AUC after frame 0 (`better_actor_returns`), the deployed policy's
+    (`eval_return`), their difference (the shortfall, also as a share of the former) and the
+    evaluations after frame 0 that deployed a worse actor; the AUC as the report's
+    (`measures.area_under_curve`)."""
+    after = metrics[metrics["frames"] > 0]
+    frames = after["frames"].to_numpy(dtype=float)
+    better = area_under_curve(Curve(frames, better_actor_returns(after).to_numpy(dtype=float)))
+    deployed = area_under_curve(Curve(frames, after["eval_return"].to_numpy(dtype=float)))
+    worse = int((after["eval_return"] < better_actor_returns(after)).sum())
+    share = (better - deployed) / abs(better) if better else float("nan")
+    return {
+        "better_auc": better,
+        "deployed_auc": deployed,
+        "shortfall": better - deployed,
+        "shortfall_share": share,
+        "worse_deployed": worse,
+        "evaluations": len(after),
+    }

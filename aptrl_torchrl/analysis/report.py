@@ -14,6 +14,7 @@ import yaml
 from aptrl_torchrl.actor_choice import probed_candidates
 from aptrl_torchrl.analysis.authors_logs import authors_log_section
 from aptrl_torchrl.analysis.claims import MARGIN, difference, judge_claims, outcome
+from aptrl_torchrl.analysis.deployment_replay import deployment_shortfall
 from aptrl_torchrl.analysis.experiment_results import ExperimentResults
 from aptrl_torchrl.analysis.multi_source import (
     multi_source_algorithms,
@@ -241,6 +242,42 @@ def describe_apt(folder: Path) -> str:
         f"`{loss.get('source_critic')}`{temperature}, {warmup}, {choice}"
         + (", source floor" if cfg.get("source_floor") else "")
     )
+
+
+def deployment_section(folder: Path) -> list[str]:
+    """Per APT-RL cell (runs that log both actors): the deployment shortfall after frame 0,
+    the better actor's AUC minus the deployed policy's, mean over seeds and as a share of the
+    better actor's AUC, and the evaluations that deployed the worse actor
+    (`deployment_replay.deployment_shortfall`)."""
+    rows = []
+    for cell in sorted({p.parent.parent for p in folder.glob("*/*/*/*/seed*/metrics.csv")}):
+        tables = [pd.read_csv(p) for p in sorted(cell.glob("seed*/metrics.csv"))]
+        tables = [t for t in tables if "target_eval_return" in t and (t["frames"] > 0).any()]
+        if tables:
+            rows.append((cell, pd.DataFrame([deployment_shortfall(t) for t in tables])))
+    if not rows:
+        return []
+    lines = [
+        "## Deployment: the better actor against the deployed one",
+        "",
+        "After frame 0, mean over seeds: the AUC of the better of the run's actors at each "
+        "evaluation (hindsight, which no rule from training data reaches), the deployed "
+        "policy's, the shortfall (their difference, and its share of the former), and the "
+        "evaluations that deployed the worse actor.",
+        "",
+        "| task | algorithm | seeds | better actor | deployed | shortfall | share "
+        "| worse deployed |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for cell, table in rows:
+        task = cell.parent.relative_to(folder).as_posix()
+        mean = table.mean()
+        lines.append(
+            f"| {task} | {cell.name} | {len(table)} | {mean.better_auc:.0f} | "
+            f"{mean.deployed_auc:.0f} | {mean.shortfall:.0f} | {mean.shortfall_share:.1%} | "
+            f"{int(table.worse_deployed.sum())} of {int(table.evaluations.sum())} |"
+        )
+    return [*lines, ""]
 
 
 def load_similarity(folder: Path) -> pd.DataFrame | None:
@@ -493,6 +530,7 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     for task in results.tasks:
         lines += [f"### {task}", "", *task_table(results, task), ""]
     lines += transfer_section(results)
+    lines += deployment_section(folder)
     lines += multi_source_section(results)
     lines += authors_log_section(results)
     lines += aggregate_section(results, folder)
