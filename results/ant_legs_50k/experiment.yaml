@@ -161,3 +161,12 @@ grid:
   - ant/legs/T3
   algorithms:
   - apt_authors
+similarity:
+  families:
+  - ant
+  seeds:
+  - 0
+  - 1
+  - 2
+  - 3
+  - 4
