@@ -213,3 +213,16 @@ def test_the_run_curves_show_who_acted_who_was_deployed_and_why():
     assert [line.get_label() for line in twin.get_lines()] == ["source", "target"]
     assert list(twin.get_lines()[1].get_ydata()) == [9.0]
     plt.close(fig)
+
+
+def test_without_a_fresh_target_episode_a_source_is_deployed_only_while_it_earns_more():
+    """The warm-up measured the source (one episode) and random actions, not the target
+    actor: the source is deployed only if its reward per step is at least the random frames';
+    once the target actor has a fresh episode, the lower bounds decide."""
+    for source_return, deployed in ((-30.0, "target"), (30.0, "source")):
+        choice = EvidenceChoice(1, warmup_frames=0, max_age=100, z=1.0)
+        episode(choice, "source", source_return)
+        episode(choice, "random", 0.0)
+        assert choice.deployed() == deployed
+        episode(choice, "target", -50.0)
+        assert choice.deployed() == "source"  # -30 or 30 against the target actor's -50

@@ -267,8 +267,10 @@ class EvidenceChoice(_Choice):
     Who acts at an episode's start: an actor without a fresh episode (the one measured
     longest ago first, the target actor before the sources when none was), else the actor
     of the largest mean fresh return (a source before the target actor on a tie). Who is
-    deployed: the actor of the largest lower bound among those with fresh episodes; before
-    any whole episode, source 0 (before any frame: `_Choice.deployed`).
+    deployed: the actor of the largest lower bound among those with fresh episodes; while the
+    target actor has none, a source only if it earns at least the reward per step of the
+    frames it is measured against (the random warm-up's before the target actor acted), else
+    the target actor (before any frame: `_Choice.deployed`).
     """
 
     def __init__(
@@ -312,9 +314,17 @@ class EvidenceChoice(_Choice):
 
     def _deployed(self) -> str:
         bounds = {a: b for a, b in self.lower_bounds().items() if not math.isnan(b)}
-        if not bounds:  # frames observed, none a whole episode yet: the prior, source 0
-            return self.names[0]
-        return max((a for a in (*self.names, "target") if a in bounds), key=bounds.__getitem__)
+        if "target" in bounds:
+            order = (*self.names, "target")
+            return max((a for a in order if a in bounds), key=bounds.__getitem__)
+        # the target actor has no fresh episode (the warm-up, or its episodes went stale): a
+        # source only while it earns at least the reward per step of the frames it is
+        # measured against (the target actor's, else the random warm-up's: the return guard's
+        # reference, `EpisodeLedger.source_rate_gap`); of those, the largest bound first
+        earning = [a for a in self.names if self.ledger.source_earns_more(source_index(a))]
+        if not earning:
+            return "target"
+        return max(earning, key=lambda a: (bounds.get(a, -math.inf), -self.names.index(a)))
 
     def _columns(self) -> dict[str, float]:
         columns = {f"lower_bound_{a}": b for a, b in self.lower_bounds().items()}

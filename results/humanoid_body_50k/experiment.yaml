@@ -149,3 +149,12 @@ grid:
   algorithms:
   - apt_authors
   - apt_paper
+similarity:
+  families:
+  - humanoid
+  seeds:
+  - 0
+  - 1
+  - 2
+  - 3
+  - 4

@@ -19,6 +19,10 @@ algorithms:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
                 choice.rule=evidence]
+  apt_evidence_rate_check:  # apt_evidence after its reward T1 cell (design 25): without a
+    script: apt             # fresh target episode a source is deployed only while it earns
+    overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
+                choice.rule=evidence]  # at least the random warm-up's reward per step
   apt_evidence_nofloor:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
@@ -26,6 +30,8 @@ algorithms:
 grid:
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [apt_evidence]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
+    algorithms: [apt_evidence_rate_check]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [apt_evidence_nofloor]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
