@@ -98,3 +98,26 @@ def launch_in_process(script: str, run_dir, overrides=()):
         return module.main.__wrapped__(cfg)
     except SystemExit as exit_:
         return exit_
+
+
+def apt_trainer(collector, loss, total_frames: int, optim_steps_per_batch: int, buffer):
+    """torchrl's own `Trainer` over `collector` for `loss` (Adam, lr 3e-4), its replay buffer
+    `buffer` filled and sampled by `ReplayBufferHook`; the stepper FutureWarning silenced."""
+    import warnings
+
+    from torchrl.trainers import Trainer
+
+    from aptrl_torchrl.run import ReplayBufferHook
+
+    warnings.filterwarnings("ignore", message=".*OptimizationStepper.*", category=FutureWarning)
+    trainer = Trainer(
+        collector=collector,
+        total_frames=total_frames,
+        frame_skip=1,
+        optim_steps_per_batch=optim_steps_per_batch,
+        loss_module=loss,
+        optimizer=torch.optim.Adam(loss.parameters(), lr=3e-4),
+        progress_bar=False,
+    )
+    ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
+    return trainer

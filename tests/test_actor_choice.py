@@ -4,7 +4,6 @@ state across a resume, and the component in a plain torchrl `Trainer` (`ActorCho
 from __future__ import annotations
 
 import math
-import warnings
 
 import pytest
 import torch
@@ -124,15 +123,14 @@ def test_the_choice_in_a_torchrl_trainer(tmp_path):
     """`ChosenActor` as the collector's policy and `ActorChoiceHook` on torchrl's `Trainer`:
     the source plays the warm-up, every batch reaches the choice's ledger, the update count
     reaches its evidence, and the choice's state is the Trainer's."""
-    from helpers import untrained_halfcheetah_checkpoint
+    from helpers import apt_trainer, untrained_halfcheetah_checkpoint
     from test_driver import SAC, TASK
     from torchrl.collectors import Collector
     from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
     from torchrl.envs import StepCounter
-    from torchrl.trainers import Trainer
 
     from aptrl_torchrl import make_env
-    from aptrl_torchrl.run import ReplayBufferHook, build_apt_loss
+    from aptrl_torchrl.run import build_apt_loss
 
     source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt")
     env = make_env(TASK, seed=0)
@@ -140,18 +138,9 @@ def test_the_choice_in_a_torchrl_trainer(tmp_path):
     loss, actor = build_apt_loss(env, source, SAC)
     choice = make_actor_choice("evidence", 1, 100, source_frames=100, max_age=1000)
     policy = ChosenActor(choice, actor, loss.source_actors, env.action_spec)
-    warnings.filterwarnings("ignore", message=".*OptimizationStepper.*", category=FutureWarning)
-    trainer = Trainer(
-        collector=Collector(env, policy, frames_per_batch=50, total_frames=250),
-        total_frames=250,
-        frame_skip=1,
-        optim_steps_per_batch=10,
-        loss_module=loss,
-        optimizer=torch.optim.Adam(loss.parameters(), lr=3e-4),
-        progress_bar=False,
-    )
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(1000), batch_size=16)
-    ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
+    collector = Collector(env, policy, frames_per_batch=50, total_frames=250)
+    trainer = apt_trainer(collector, loss, 250, 10, buffer)
     hook = ActorChoiceHook(policy)
     hook.register(trainer)
     trainer.train()

@@ -4,15 +4,12 @@ torchrl-native `RelativeTransferHook` on a plain `torchrl.trainers.Trainer`."""
 from __future__ import annotations
 
 import math
-import warnings
 
 import pytest
-import torch
 from test_driver import SAC, TASK, sac_run, settings
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.objectives import SoftUpdate
-from torchrl.trainers import Trainer
 
 from aptrl_torchrl import make_env
 from aptrl_torchrl.analysis.relative_transfer import TauOptions, relative_transfer_row
@@ -20,7 +17,6 @@ from aptrl_torchrl.run import (
     Driver,
     EvaluationHook,
     RelativeTransferHook,
-    ReplayBufferHook,
     build_apt_loss,
     make_updater,
 )
@@ -73,25 +69,14 @@ def test_reference_mode_reads_a_finished_run(tmp_path):
 def test_apt_loss_in_a_plain_torchrl_trainer_with_live_tau(tmp_path):
     """`APTLoss` trains in torchrl's own `Trainer`; the tau hook steps a scratch-SAC `Run` in
     lockstep (same frames and updates) and writes tau at every evaluation."""
-    from helpers import untrained_halfcheetah_checkpoint
+    from helpers import apt_trainer, untrained_halfcheetah_checkpoint
 
     source, *_ = untrained_halfcheetah_checkpoint(tmp_path / "source.pt")
     env = make_env(TASK, seed=0)
     loss, actor = build_apt_loss(env, source, SAC)
-    warnings.filterwarnings("ignore", message=".*OptimizationStepper.*", category=FutureWarning)
-    trainer = Trainer(
-        collector=Collector(
-            env, actor, frames_per_batch=50, total_frames=250, init_random_frames=100
-        ),
-        total_frames=250,
-        frame_skip=1,
-        optim_steps_per_batch=50,
-        loss_module=loss,
-        optimizer=torch.optim.Adam(loss.parameters(), lr=3e-4),
-        progress_bar=False,
-    )
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(1000), batch_size=16)
-    ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
+    collector = Collector(env, actor, frames_per_batch=50, total_frames=250, init_random_frames=100)
+    trainer = apt_trainer(collector, loss, 250, 50, buffer)
     target_update = SoftUpdate(loss, tau=0.005)
     trainer.register_op("post_optim", target_update.step)
     s = settings(0)

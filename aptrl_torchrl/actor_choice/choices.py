@@ -70,7 +70,10 @@ class ActorChoice(Protocol):
 class _Choice:
     """What every rule shares: the warm-up's schedule, the ledger, the floor, the counts of
     who acted since the last evaluation. A rule implements `_episode_start`, `_deployed` and
-    optionally `_episode_ended`, `updated`, `_columns`, `_state`."""
+    optionally `_episode_ended`, `updated`, `_columns`, `_state`; one that chooses between the
+    sources and the target actor (`chooses_between_actors`) needs a source."""
+
+    chooses_between_actors = True
 
     def __init__(
         self,
@@ -87,6 +90,11 @@ class _Choice:
         self.ledger = EpisodeLedger(sources=max(sources, 1))
         if source_floor and not sources:
             raise ValueError("source_floor keeps APT-RL's source actors: this run has none.")
+        if self.chooses_between_actors and not sources:
+            raise ValueError(
+                f"{type(self).__name__} chooses between APT-RL's source and target actors: "
+                "this run has no source actor (use rule='target')."
+            )
         self.floor = SourceFloor(sources) if source_floor else None
         self.acting = "target"  # after the warm-up: the actor of the running episode
         self.acted = {"frames": 0, "source": 0}  # frames after the warm-up since the last eval
@@ -192,6 +200,8 @@ class _Choice:
 class TargetChoice(_Choice):
     """The target actor acts after the warm-up and is deployed (the paper, the authors)."""
 
+    chooses_between_actors = False
+
     def _episode_start(self) -> str:
         return "target"
 
@@ -214,8 +224,6 @@ class WorthChoice(_Choice):
 
     def __init__(self, sources: int, warmup_frames: int, **kwargs) -> None:
         super().__init__(sources, warmup_frames, **kwargs)
-        if not sources:
-            raise ValueError("WorthChoice chooses between sources and pi_phi: this run has none.")
         self.worths: list[float] | None = None  # each source's A_S - A_T, last update round
         self.betas: list[float] | None = None  # several sources: each one's beta_i
 
@@ -283,10 +291,6 @@ class EvidenceChoice(_Choice):
         **kwargs,
     ) -> None:
         super().__init__(sources, warmup_frames, **kwargs)
-        if not sources:
-            raise ValueError(
-                "EvidenceChoice chooses between sources and pi_phi: this run has none."
-            )
         self.names = tuple(source_name(i) for i in range(sources))
         self.candidates = ("target", *self.names)
         self.evidence = EpisodeEvidence(
@@ -360,11 +364,6 @@ def make_actor_choice(
     of them acted by the sources (`WarmupSchedule`)."""
     if rule not in RULES:
         raise ValueError(f"choice rule must be one of {tuple(RULES)}, got {rule!r}.")
-    if rule != "target" and not sources:
-        raise ValueError(
-            f"choice rule {rule!r} chooses between APT-RL's source and target actors: this "
-            "run has no source actor (use rule='target')."
-        )
     shared = dict(
         source_frames=source_frames,
         probe_frames=probe_frames,

@@ -86,11 +86,6 @@ class EpisodeEvidence:
             return math.nan
         return self.mean(actor) - self.z * self.spread() / math.sqrt(n)
 
-    def last_taken(self, actor: str) -> float:
-        """The update count of `actor`'s latest fresh episode (-inf without one)."""
-        episodes = self.episodes[actor]
-        return episodes[-1].updates if episodes else -math.inf
-
     def state_dict(self) -> dict[str, Any]:
         return {
             "updates": self.updates,

@@ -3,10 +3,9 @@
 
 from __future__ import annotations
 
+from ..objectives.apt_loss import source_name  # source i's name, as its parameters have it
 
-def source_name(i: int) -> str:
-    """The name of source `i`: ``source`` (source 0), ``source<i>`` (i > 0)."""
-    return "source" if i == 0 else f"source{i}"
+__all__ = ["source_index", "source_name"]
 
 
 def source_index(actor: str) -> int | None:

@@ -79,9 +79,10 @@ def deployment_shortfall(metrics: pd.DataFrame) -> dict[str, float]:
     (`measures.area_under_curve`)."""
     after = metrics[metrics["frames"] > 0]
     frames = after["frames"].to_numpy(dtype=float)
-    better = area_under_curve(Curve(frames, better_actor_returns(after).to_numpy(dtype=float)))
+    best = better_actor_returns(after)
+    better = area_under_curve(Curve(frames, best.to_numpy(dtype=float)))
     deployed = area_under_curve(Curve(frames, after["eval_return"].to_numpy(dtype=float)))
-    worse = int((after["eval_return"] < better_actor_returns(after)).sum())
+    worse = int((after["eval_return"] < best).sum())
     share = (better - deployed) / abs(better) if better else float("nan")
     return {
         "better_auc": better,

@@ -244,17 +244,21 @@ def describe_apt(folder: Path) -> str:
     )
 
 
-def deployment_section(folder: Path) -> list[str]:
+def deployment_section(results: ExperimentResults) -> list[str]:
     """Per APT-RL cell (runs that log both actors): the deployment shortfall after frame 0,
     the better actor's AUC minus the deployed policy's, mean over seeds and as a share of the
     better actor's AUC, and the evaluations that deployed the worse actor
     (`deployment_replay.deployment_shortfall`)."""
     rows = []
-    for cell in sorted({p.parent.parent for p in folder.glob("*/*/*/*/seed*/metrics.csv")}):
-        tables = [pd.read_csv(p) for p in sorted(cell.glob("seed*/metrics.csv"))]
-        tables = [t for t in tables if "target_eval_return" in t and (t["frames"] > 0).any()]
-        if tables:
-            rows.append((cell, pd.DataFrame([deployment_shortfall(t) for t in tables])))
+    curves = results.curves
+    if "target_eval_return" not in curves:
+        return []
+    for (task, algorithm), cell in curves.groupby(["task", "algorithm"], sort=True):
+        runs = [run.dropna(axis=1, how="all") for _, run in cell.groupby("seed")]
+        runs = [r for r in runs if "target_eval_return" in r and (r["frames"] > 0).any()]
+        if runs:
+            table = pd.DataFrame([deployment_shortfall(r) for r in runs])
+            rows.append((task, algorithm, table))
     if not rows:
         return []
     lines = [
@@ -269,11 +273,10 @@ def deployment_section(folder: Path) -> list[str]:
         "| worse deployed |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for cell, table in rows:
-        task = cell.parent.relative_to(folder).as_posix()
+    for task, algorithm, table in rows:
         mean = table.mean()
         lines.append(
-            f"| {task} | {cell.name} | {len(table)} | {mean.better_auc:.0f} | "
+            f"| {task} | {algorithm} | {len(table)} | {mean.better_auc:.0f} | "
             f"{mean.deployed_auc:.0f} | {mean.shortfall:.0f} | {mean.shortfall_share:.1%} | "
             f"{int(table.worse_deployed.sum())} of {int(table.evaluations.sum())} |"
         )
@@ -530,7 +533,7 @@ def write_report(folder: str | Path, family: Sequence[str] | None = None) -> Pat
     for task in results.tasks:
         lines += [f"### {task}", "", *task_table(results, task), ""]
     lines += transfer_section(results)
-    lines += deployment_section(folder)
+    lines += deployment_section(results)
     lines += multi_source_section(results)
     lines += authors_log_section(results)
     lines += aggregate_section(results, folder)
