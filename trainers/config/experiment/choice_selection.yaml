@@ -27,12 +27,16 @@ algorithms:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
                 choice.rule=evidence, source_floor=false]
-grid:
+grid:  # in the order the sweep runs them: the default it would replace first
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
-    algorithms: [apt_evidence]
-  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
+    algorithms: [apt, zeroshot]
+  - tasks: [halfcheetah/damping/T1]
     algorithms: [apt_evidence_rate_check]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
-    algorithms: [apt_evidence_nofloor]
+    algorithms: [finetune]
+  - tasks: [halfcheetah/reward/T1]   # damping T1's apt_evidence (commit 9367baa) was stopped;
+    algorithms: [apt_evidence]       # at 7f47cca on it runs as apt_evidence_rate_check
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
-    algorithms: [finetune, apt, zeroshot]
+    algorithms: [apt_evidence_nofloor]
+  - tasks: [halfcheetah/reward/T1]
+    algorithms: [apt_evidence_rate_check]

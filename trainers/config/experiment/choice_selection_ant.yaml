@@ -40,10 +40,10 @@ algorithms:
     overrides: [eval.interval=2500]
 grid:
   - tasks: [ant/legs/T1]
+    algorithms: [apt_evidence_rate_check]
+  - tasks: [ant/legs/T1]
     algorithms: [apt_evidence]
   - tasks: [ant/legs/T1]
     algorithms: [apt_evidence_nofloor]
-  - tasks: [ant/legs/T1]
-    algorithms: [apt_evidence_rate_check]
   - tasks: [ant/legs/T1]
     algorithms: [finetune, apt, zeroshot]
