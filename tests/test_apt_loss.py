@@ -109,6 +109,30 @@ def test_beta_against_known_critic(mode_actions, form, reduction):
         assert gap > 1e-3 * out["loss_transfer"].abs(), gap
 
 
+@pytest.mark.parametrize("reduction", ["batch", "sample"])
+def test_critic_scaled_transfer_term_against_known_critic(mode_actions, reduction):
+    """j2_scale="critic": the transfer term is the nats one times mean|min Q(s, a_pi)| / 2.5
+    (TD3+BC's lambda), the scale carries no gradient, and the SAC terms are untouched."""
+    w = torch.tensor([0.7, -1.3])
+    batch = random_batch(64)
+    nats = known_loss(w, beta_reduction=reduction)
+    critic = known_loss(w, beta_reduction=reduction, j2_scale="critic")
+    out_nats, out_critic = nats(batch.clone()), critic(batch.clone())
+    a_pi, _ = modes(critic, batch["observation"])
+    scale = (a_pi @ w - 0.25).abs().mean() / 2.5  # min over the twin offsets
+    torch.testing.assert_close(out_critic["loss_transfer"], scale * out_nats["loss_transfer"])
+    for key in ("loss_actor", "beta", "cross_entropy"):
+        torch.testing.assert_close(out_critic[key], out_nats[key], msg=key)
+    grads = []
+    for loss, out in ((nats, out_nats), (critic, out_critic)):
+        loss.zero_grad()
+        out["loss_transfer"].backward()
+        grads.append({k: p.grad.clone() for k, p in loss.named_parameters() if p.grad is not None})
+    assert set(grads[0]) == set(grads[1])  # the scale reaches no critic parameter
+    for name, grad in grads[0].items():
+        torch.testing.assert_close(grads[1][name], scale.detach() * grad, msg=name)
+
+
 def set_linear_critic(params, w: torch.Tensor, offsets) -> None:
     """Twin critic parameters (`make_critic(hidden=())`) set to Q_k(s, a) = w . a + offsets[k]."""
     weight_key = next(k for k in params.keys(True, True) if k[-1] == "weight")
@@ -242,8 +266,9 @@ def make_pair(**apt_options):
     return sac, apt
 
 
-def test_beta_zero_without_sync_is_exactly_sac():
-    sac, apt = make_pair(beta=0.0, sync_source=False)
+@pytest.mark.parametrize("j2_scale", ["nats", "critic"])
+def test_beta_zero_without_sync_is_exactly_sac(j2_scale):
+    sac, apt = make_pair(beta=0.0, sync_source=False, j2_scale=j2_scale)
     batch = random_batch(64)
     torch.manual_seed(123)
     out_sac = sac(batch.clone())

@@ -128,6 +128,8 @@ OPTIONS = [
     {"advantage": "worth", "beta_reduction": "sample"},
     {"advantage": "worth", "beta_reduction": "sample", "return_guard": True},
     {"j2": "bce"},
+    {"j2_scale": "critic"},
+    {"j2_scale": "critic", "beta_reduction": "sample", "advantage": "worth"},
     {"beta_grad": True},
     {"beta_grad": True, "source_critic": "shared", "advantage": "q"},
     AUTHORS,
@@ -183,6 +185,7 @@ MULTI_SOURCE_OPTIONS = [
     {"sync_source": False, "beta": 0.5},
     {"source_hidden": (8, 8, 8)},
     {"source_alpha": "own"},
+    {"j2_scale": "critic"},
 ]
 
 

@@ -21,6 +21,8 @@ option                 default                             alternatives
                                                             value under its own critic
 ``j2``                 ``"cross_entropy"``: -log pi(a_mu)   ``"bce"``: the authors' code
                        (paper)
+``j2_scale``           ``"nats"``: beta * J2 as written       ``"critic"``: J2 weighted by
+                       (paper, authors' code)              mean|Q| / 2.5 (TD3+BC's scale)
 ``beta_reduction``     ``"batch"``: one beta per step       ``"sample"``: a weight per sample
                        (authors' code, paper's beta_t)
 ``beta_grad``          ``False``: beta is a weight          ``True``: the authors' code
@@ -156,6 +158,10 @@ class APTLoss(SACLoss):
             where the source is worth more on the target; needs ``source_critic="own"``).
         j2: ``"cross_entropy"`` (default): J2 = E_mu[-log pi(a_mu|s)], the paper's;
             ``"bce"``: BCE(sigmoid(a_pi), a_mu) on reparametrised samples, the authors' code.
+        j2_scale: ``"nats"`` (default): the transfer term is beta * J2, the paper's and the
+            authors'; ``"critic"``: beta * J2 * mean|Q(s, a_pi)| / 2.5, J2 in the critic's
+            units as TD3+BC (Fujimoto and Gu, 2021) normalises its Q term
+            (`functional.transfer_scale`).
         beta_reduction: ``"batch"``: one beta per gradient step, exp of the batch mean of
             A_S - A_T (the authors' code); ``"sample"``: a beta for each sample.
         beta_max: clamp of beta; the exponent is clamped at log(beta_max) before ``exp``.
@@ -234,6 +240,7 @@ class APTLoss(SACLoss):
         beta: str | float = "advantage",
         advantage: str = "soft",
         j2: str = "cross_entropy",
+        j2_scale: str = "nats",
         beta_reduction: str = "batch",
         beta_max: float = 100.0,
         beta_grad: bool = False,
@@ -256,6 +263,7 @@ class APTLoss(SACLoss):
             raise ValueError(f"A fixed beta must be a finite float >= 0, got {beta!r}.")
         _check_choice("advantage", advantage, F.ADVANTAGE_FORMS)
         _check_choice("j2", j2, F.J2_FORMS)
+        _check_choice("j2_scale", j2_scale, F.J2_SCALES)
         _check_choice("beta_reduction", beta_reduction, F.BETA_REDUCTIONS)
         _check_choice("source_critic", source_critic, SOURCE_CRITICS)
         _check_choice("source_alpha", source_alpha, SOURCE_ALPHAS)
@@ -296,6 +304,7 @@ class APTLoss(SACLoss):
             beta_grad,
             log_prob_eps,
             return_guard,
+            j2_scale,
         )
         self.sync_source = sync_source
         self.update_order = update_order

@@ -91,7 +91,8 @@ def transfer_terms(
 
     With several sources the transfer term sums every source's beta_i * J2_i.
 
-    Returns ``loss_transfer`` (beta * J2 summed over sources), ``loss_source_actor`` (J1(psi)
+    Returns ``loss_transfer`` (beta * J2 summed over sources, times
+    `functional.transfer_scale` of ``options.j2_scale``), ``loss_source_actor`` (J1(psi)
     summed over sources; with ``source_update.sync``), and per
     source the detached ``beta``, ``advantage_source``, ``advantage_target``, ``q_gap``,
     ``log_prob_gap`` and ``cross_entropy`` (J2).
@@ -147,7 +148,8 @@ def transfer_terms(
         half_range,
         source_rate_gap,
     )
-    out["loss_transfer"] = (beta * cross_entropy).sum(0)
+    scale = F.transfer_scale(options.j2_scale, q_pi)  # [..., 1]: one per batch
+    out["loss_transfer"] = (beta * cross_entropy * scale).sum(0)
     q_gap, log_prob_gap = F.advantage_parts(q_pi, pi.log_prob, q_mu, mu.log_prob)
     sources = mu.log_prob.shape[:1]
     out.update(

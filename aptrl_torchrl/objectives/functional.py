@@ -27,6 +27,10 @@ ACTION_EPS = torch.finfo(torch.float32).resolution
 ADVANTAGE_FORMS = ("soft", "q", "authors", "worth")
 J2_FORMS = ("cross_entropy", "bce")
 BETA_REDUCTIONS = ("batch", "sample")
+# the transfer term's units: "nats" (J2 as the paper writes it) or "critic" (J2 weighted by
+# mean|Q(s, a_pi)| / TD3_BC_LAMBDA, TD3+BC's normalisation read in the critic's units)
+J2_SCALES = ("nats", "critic")
+TD3_BC_LAMBDA = 2.5  # Fujimoto and Gu (2021): lambda Q / mean|Q| against the behaviour term
 
 
 # -- the TanhNormal policy ------------------------------------------------------------------
@@ -217,6 +221,21 @@ class TransferOptions:
     beta_grad: bool = False  # differentiate beta * J2 through beta (through A_T) into phi
     log_prob_eps: float = 1e-6  # `tanh_normal_log_prob_at`'s clip inside the box
     return_guard: bool = False  # beta <= exp(the source's measured reward-rate gap)
+    j2_scale: str = "nats"  # `transfer_scale`'s units of J2
+
+
+def transfer_scale(j2_scale: str, q_pi: Tensor) -> Tensor | float:
+    """The factor of beta * J2 (`J2_SCALES`): 1 in ``"nats"`` (eq. `eq:update` as written);
+    in ``"critic"``, mean_B |Q(s, a_pi)| / `TD3_BC_LAMBDA` over the batch (the last dim of
+    `q_pi`, kept), detached. TD3+BC maximises lambda Q / mean|Q| minus its behaviour term;
+    multiplied by mean|Q| / lambda that is Q minus the behaviour term weighted in the
+    critic's units, so the pull toward the source no longer shrinks as the returns (and Q)
+    grow, and beta = 0 is still SAC exactly."""
+    if j2_scale == "nats":
+        return 1.0
+    if j2_scale != "critic":
+        raise ValueError(f"j2_scale must be one of {J2_SCALES}, got {j2_scale!r}.")
+    return q_pi.detach().abs().mean(-1, keepdim=True) / TD3_BC_LAMBDA
 
 
 def transfer_term(

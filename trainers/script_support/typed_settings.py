@@ -29,6 +29,7 @@ from aptrl_torchrl.tasks import get_task, register_tasks
 APT_OPTIONS = (
     "advantage",
     "j2",
+    "j2_scale",
     "beta_reduction",
     "beta_max",
     "beta_grad",

@@ -27,6 +27,10 @@ algorithms:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500,
                 choice.rule=evidence, source_floor=false]
+  apt_critic_scale:  # the worth default with J2 in the critic's units (loss.j2_scale=critic,
+    script: apt       # TD3+BC's normalisation; design section 27): the target actor, trained
+    overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500,
+                loss.j2_scale=critic]  # on the source's frames only, collapses without it
   apt:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500]
@@ -39,6 +43,8 @@ algorithms:
     seeds: [0]
     overrides: [eval.interval=2500]
 grid:
+  - tasks: [ant/legs/T1]
+    algorithms: [apt_critic_scale]
   - tasks: [ant/legs/T1]
     algorithms: [apt_evidence_rate_check]
   - tasks: [ant/legs/T1]

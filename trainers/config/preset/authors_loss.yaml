@@ -5,6 +5,7 @@
 loss:
   advantage: authors
   j2: bce
+  j2_scale: nats
   beta_reduction: batch
   beta_max: 100.0
   beta_grad: true

@@ -8,6 +8,7 @@ loss:
   beta: advantage
   advantage: soft
   j2: cross_entropy
+  j2_scale: nats
   beta_reduction: batch
   beta_grad: false
   sync_source: true
