@@ -51,7 +51,8 @@ def test_a_cell_gives_one_row_per_seed_and_needs_apt_columns(tmp_path):
 
 def test_the_shortfall_is_the_better_actors_auc_less_the_deployed_ones_after_frame_0():
     """Frames 0, 10, 20: the better actor 5 then 8 (frame 0 dropped), the deployed 5 then 4:
-    trapezoid AUCs 6.5 and 4.5, a shortfall of 2 (2/6.5), one evaluation deploying worse."""
+    trapezoid AUCs 6.5 and 4.5, a shortfall of 2 (2/6.5), one evaluation deploying worse;
+    the target actor alone 5 then 8: its AUC 6.5, its last return 8."""
     from aptrl_torchrl.analysis.deployment_replay import deployment_shortfall
 
     metrics = pd.DataFrame(
@@ -66,3 +67,4 @@ def test_the_shortfall_is_the_better_actors_auc_less_the_deployed_ones_after_fra
     assert (out["better_auc"], out["deployed_auc"], out["shortfall"]) == (6.5, 4.5, 2.0)
     assert out["shortfall_share"] == pytest.approx(2 / 6.5)
     assert (out["worse_deployed"], out["evaluations"]) == (1, 2)
+    assert (out["target_auc"], out["target_last"]) == (6.5, 8.0)

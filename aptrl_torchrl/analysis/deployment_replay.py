@@ -74,8 +74,9 @@ def better_actor_returns(metrics: pd.DataFrame) -> pd.Series:
 
 def deployment_shortfall(metrics: pd.DataFrame) -> dict[str, float]:
     """The better actor's AUC after frame 0 (`better_actor_returns`), the deployed policy's
-    (`eval_return`), their difference (the shortfall, also as a share of the former) and the
-    evaluations after frame 0 that deployed a worse actor; the AUC as the report's
+    (`eval_return`), their difference (the shortfall, also as a share of the former), the
+    evaluations after frame 0 that deployed a worse actor, and the target actor's own AUC and
+    last return (whether pi_phi learned to act alone); the AUC as the report's
     (`measures.area_under_curve`)."""
     after = metrics[metrics["frames"] > 0]
     frames = after["frames"].to_numpy(dtype=float)
@@ -83,6 +84,7 @@ def deployment_shortfall(metrics: pd.DataFrame) -> dict[str, float]:
     better = area_under_curve(Curve(frames, best.to_numpy(dtype=float)))
     deployed = area_under_curve(Curve(frames, after["eval_return"].to_numpy(dtype=float)))
     worse = int((after["eval_return"] < best).sum())
+    target = after["target_eval_return"].to_numpy(dtype=float)
     share = (better - deployed) / abs(better) if better else float("nan")
     return {
         "better_auc": better,
@@ -91,4 +93,6 @@ def deployment_shortfall(metrics: pd.DataFrame) -> dict[str, float]:
         "shortfall_share": share,
         "worse_deployed": worse,
         "evaluations": len(after),
+        "target_auc": area_under_curve(Curve(frames, target)),
+        "target_last": float(target[-1]),
     }

@@ -266,19 +266,21 @@ def deployment_section(results: ExperimentResults) -> list[str]:
         "",
         "After frame 0, mean over seeds: the AUC of the better of the run's actors at each "
         "evaluation (hindsight, which no rule from training data reaches), the deployed "
-        "policy's, the shortfall (their difference, and its share of the former), and the "
-        "evaluations that deployed the worse actor.",
+        "policy's, the shortfall (their difference, and its share of the former), the "
+        "evaluations that deployed the worse actor, and the target actor's own AUC and last "
+        "return (whether it learned to act alone).",
         "",
         "| task | algorithm | seeds | better actor | deployed | shortfall | share "
-        "| worse deployed |",
-        "|---|---|---|---|---|---|---|---|",
+        "| worse deployed | target actor | target actor, last |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for task, algorithm, table in rows:
         mean = table.mean()
         lines.append(
             f"| {task} | {algorithm} | {len(table)} | {mean.better_auc:.0f} | "
             f"{mean.deployed_auc:.0f} | {mean.shortfall:.0f} | {mean.shortfall_share:.1%} | "
-            f"{int(table.worse_deployed.sum())} of {int(table.evaluations.sum())} |"
+            f"{int(table.worse_deployed.sum())} of {int(table.evaluations.sum())} | "
+            f"{mean.target_auc:.0f} | {mean.target_last:.0f} |"
         )
     return [*lines, ""]
 
