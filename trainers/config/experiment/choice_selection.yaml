@@ -27,6 +27,10 @@ algorithms:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
                 choice.rule=evidence, source_floor=false]
+  apt_critic_scale:  # the worth default with J2 in the critic's units (design section 27)
+    script: apt
+    overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
+                loss.j2_scale=critic]
 grid:  # in the order the sweep runs them: the default it would replace first
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [apt, zeroshot]
@@ -34,6 +38,8 @@ grid:  # in the order the sweep runs them: the default it would replace first
     algorithms: [apt_evidence_rate_check]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [finetune]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
+    algorithms: [apt_critic_scale]
   - tasks: [halfcheetah/reward/T1]   # damping T1's apt_evidence (commit 9367baa) was stopped;
     algorithms: [apt_evidence]       # at 7f47cca on it runs as apt_evidence_rate_check
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
