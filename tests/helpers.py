@@ -121,3 +121,44 @@ def apt_trainer(collector, loss, total_frames: int, optim_steps_per_batch: int, 
     )
     ReplayBufferHook(buffer, flatten_tensordicts=True).register(trainer)
     return trainer
+
+
+def wandb_records(path):
+    """The protobuf records of an offline W&B run file (`run-<id>.wandb`): a 7-byte header,
+    then LevelDB's log format, 32 KiB blocks of chunks (crc32, length, type: 1 full, 2 first,
+    3 middle, 4 last), each record a `wandb_internal_pb2.Record`."""
+    import struct
+
+    from wandb.proto import wandb_internal_pb2
+
+    data, block = path.read_bytes(), 32768
+    assert data[:4] == b":W&B", "not a W&B run file"
+    pos, chunks = 7, []
+    while pos + 7 <= len(data):
+        left = block - pos % block
+        _crc, length, kind = struct.unpack("<IHB", data[pos : pos + 7])
+        if left < 7 or (kind == 0 and length == 0):  # a block's zero-filled tail
+            pos += left
+            continue
+        chunks.append(data[pos + 7 : pos + 7 + length])
+        pos += 7 + length
+        if kind in (1, 4):
+            record = wandb_internal_pb2.Record()
+            record.ParseFromString(b"".join(chunks))
+            chunks = []
+            yield record
+
+
+def wandb_run_facts(path) -> dict:
+    """An offline W&B run file's name, tags, group and summary (key -> JSON text)."""
+    facts: dict = {"summary": {}}
+    for record in wandb_records(path):
+        kind = record.WhichOneof("record_type")
+        if kind == "run":
+            facts.update(
+                name=record.run.display_name, tags=list(record.run.tags), group=record.run.run_group
+            )
+        elif kind == "summary":
+            for item in record.summary.update:
+                facts["summary"][item.key or "/".join(item.nested_key)] = item.value_json
+    return facts

@@ -150,3 +150,23 @@ def test_action_gaps_are_measured_on_the_states_of_the_first_policy_of_each_pair
         assert gap == pytest.approx(total / sum(lengths))
         assert gaps.lengths[m].tolist() == lengths  # steps until the first done, or the cap
     assert gaps.gaps()[0] != gaps.gaps()[1]  # on the other policy's states, another gap
+
+
+def test_a_summary_gives_the_headline_numbers_its_wandb_run_shows():
+    """Evaluations at 0, 10, 20 frames returning 0, 10, 4 (trapezoid AUC (50 + 70) / 20 = 6),
+    the source acting in 100% then 50% of the frames after frame 0 (share 0.75); the W&B
+    summary keeps the finite ones it has (no tau here)."""
+    from aptrl_torchrl.run.metrics import final_metrics, summarize
+
+    rows = [
+        {"frames": f, "updates": f, "eval_return": r, "target_eval_return": r, "source_acted": a}
+        for f, r, a in ((0, 0.0, 0.0), (10, 10.0, 1.0), (20, 4.0, 0.5))
+    ]
+    summary = summarize(rows, 1.0, "apt", "t", 0)
+    assert summary["eval_auc"] == 6.0 and summary["source_acted_share"] == 0.75
+    summary["tau_auc"] = float("nan")
+    assert final_metrics(summary) == {
+        "final/eval_return": 4.0,
+        "final/eval_auc": 6.0,
+        "final/source_acted_share": 0.75,
+    }

@@ -199,12 +199,40 @@ def test_a_source_of_another_robot_leaves_no_folder(tmp_path):
 
 
 def test_each_seed_has_its_own_wandb_run(tmp_path):
-    done = run_script("sac.py", tmp_path, "seeds=[0,1]", "wandb.mode=offline")
+    """Two seeds, W&B offline, as a sweep's cell launches them: each seed's own run, named
+    <algorithm>-<task>-s<seed>, tagged and grouped, its summary holding the headline numbers
+    (read back from the run file) and its curves.png logged as an image."""
+    from helpers import wandb_run_facts
+
+    done = run_script(
+        "sac.py",
+        tmp_path,
+        "seeds=[0,1]",
+        "wandb.mode=offline",
+        "wandb.group=exp/cell",
+        "wandb.tags=[experiment:exp,seed_role:selection]",
+    )
     assert done.returncode == 0
     runs = [list((tmp_path / f"seed{s}" / "wandb").glob("offline-run-*")) for s in (0, 1)]
     assert [len(r) for r in runs] == [1, 1]
     assert runs[0][0].name != runs[1][0].name
-    assert all(summary_of(tmp_path / f"seed{s}")["status"] == "completed" for s in (0, 1))
+    for seed, (run,) in zip((0, 1), runs, strict=True):
+        summary = summary_of(tmp_path / f"seed{seed}")
+        assert summary["status"] == "completed"
+        facts = wandb_run_facts(next(run.glob("run-*.wandb")))
+        assert facts["name"] == f"sac-{summary['task']}-s{seed}"
+        assert facts["tags"] == [
+            f"task:{summary['task']}",
+            "algorithm:sac",
+            "experiment:exp",
+            "seed_role:selection",
+        ]
+        assert facts["group"] == "exp/cell"
+        assert float(facts["summary"]["final/eval_return"]) == pytest.approx(
+            summary["eval_return_end"]
+        )
+        assert float(facts["summary"]["final/eval_auc"]) == pytest.approx(summary["eval_auc"])
+        assert list(run.glob("files/media/images/curves_*.png"))
 
 
 def metrics_rows(folder: Path) -> list[dict[str, str]]:

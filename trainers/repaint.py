@@ -13,7 +13,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from script_support.cli import exit_on_help, script
 from script_support.launch import Launch
-from script_support.training import train
+from script_support.training import train, wandb_group, wandb_tags
 from script_support.typed_settings import eval_settings, source_path, validate
 
 from aptrl_torchrl.checkpoint import load_source
@@ -65,7 +65,14 @@ def main(cfg: DictConfig) -> None:
     )
     name = f"repaint-{cfg.task}-s{cfg.seed}"
     logger = make_logger(
-        folder, name, config, cfg.wandb.mode, cfg.wandb.project, backend=cfg.logger
+        folder,
+        name,
+        config,
+        cfg.wandb.mode,
+        cfg.wandb.project,
+        wandb_group(cfg, "repaint", 1),
+        cfg.logger,
+        wandb_tags(cfg, "repaint"),
     )
     run = Run(
         settings,

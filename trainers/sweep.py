@@ -118,9 +118,10 @@ def main(cfg: DictConfig) -> None:
     results_root = Path(hydra.utils.to_absolute_path(cfg.results_root))
     runs_root = Path(hydra.utils.to_absolute_path(cfg.runs_root))
     threads = int(cfg.threads)
-    experiment = Experiment(
-        **{**experiment.__dict__, "overrides": (*experiment.overrides, f"threads={threads}")}
-    )
+    role = experiment.extra.get("seeds_role")
+    tags = [f"experiment:{experiment.name}", *([f"seed_role:{role}"] if role else [])]
+    overrides = (*experiment.overrides, f"threads={threads}", f"wandb.tags=[{','.join(tags)}]")
+    experiment = Experiment(**{**experiment.__dict__, "overrides": overrides})
     pending = pending_seeds(experiment, results_root)
     # the similarity tables first: a few minutes each, and claims 3 and 4 need them
     jobs = [*pending_similarity(experiment, results_root), *experiment.jobs(pending)]

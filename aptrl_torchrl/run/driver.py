@@ -398,9 +398,9 @@ class Driver:
         else:
             for updater in self.updaters:
                 updater.sync()
+        self.draw_curves()  # before the loggers close: they log the figure
         results = [run.finish(wall, status, reason, self._summary_extra(run)) for run in self.runs]
         self._close()
-        self.draw_curves()
         return results
 
     def draw_curves(self) -> None:

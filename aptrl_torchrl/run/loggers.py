@@ -37,6 +37,24 @@ class FanOutLogger(Logger):
         for logger in self.loggers:
             logger.log_histogram(name, data, **kwargs)
 
+    def log_final(self, metrics: dict[str, float], step: int, image: Path | None = None) -> None:
+        """A finished run's headline numbers (`metrics.final_metrics`) and its `curves.png`:
+        W&B's run summary and an image; TensorBoard's scalars and an image; CSV's scalars."""
+        for logger in self.loggers:
+            if isinstance(logger, WandbLogger):
+                import wandb
+
+                logger.experiment.summary.update(metrics)
+                if image is not None:
+                    logger.experiment.log({"curves": wandb.Image(str(image))})
+                continue
+            for name, value in metrics.items():
+                logger.log_scalar(name, value, step=step)
+            if image is not None and isinstance(logger, TensorboardLogger):
+                from matplotlib.image import imread
+
+                logger.experiment.add_image("curves", imread(image), step, dataformats="HWC")
+
     def close(self, timeout: float | None = None) -> None:
         for logger in self.loggers:
             close = getattr(logger.experiment, "finish", None)
@@ -58,13 +76,15 @@ def make_logger(
     wandb_project: str = "aptrl-torchrl",
     wandb_group: str | None = None,
     backend: str = "wandb",
+    wandb_tags: Sequence[str] = (),
 ) -> FanOutLogger:
     """CSV logs under `run_dir/logs` always, plus the `backend`'s torchrl logger: ``wandb``
     (in `wandb_mode`: "offline", "online" or "disabled"), ``tensorboard`` (under
     `run_dir/tensorboard`) or ``csv`` (nothing more).
 
-    Every call opens a W&B run of its own (several runs in one process never share one), in
-    `wandb_group` when given (e.g. the seeds of one `seeds=[...]` launch).
+    Every call opens a W&B run of its own (several runs in one process never share one), named
+    `exp_name`, in `wandb_group` when given (e.g. the seeds of one `seeds=[...]` launch, or a
+    sweep's cell), with `wandb_tags`.
     """
     if backend not in BACKENDS:
         raise ValueError(f"logger must be one of {BACKENDS}, got {backend!r}.")
@@ -85,6 +105,7 @@ def make_logger(
                 config=config,
                 log_env_packages=False,
                 group=wandb_group,
+                tags=list(wandb_tags),
                 reinit="create_new",
             )
         )

@@ -11,7 +11,10 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from tensordict import TensorDictBase
+
+from ..analysis.measures import Curve, area_under_curve
 
 
 class MetricsTable:
@@ -132,6 +135,9 @@ def summarize(
         "eval_return_start": first["eval_return"],
         "eval_return_end": last["eval_return"],
         "eval_return_best": max(r["eval_return"] for r in rows),
+        "eval_auc": area_under_curve(
+            Curve(np.array([r["frames"] for r in rows]), np.array([r["eval_return"] for r in rows]))
+        ),
         "wall_time_s": wall,
         "versions": package_versions(),
     }
@@ -142,6 +148,11 @@ def summarize(
             index = int(last.get("deployed_source_index", 0))
             deployed = "source" if index == 0 else f"source{index}"
         summary["deployed_end"] = deployed
+        acted = [
+            r["source_acted"] for r in rows[1:] if math.isfinite(r.get("source_acted", math.nan))
+        ]
+        if acted:  # the share of training frames the sources played, mean over evaluations
+            summary["source_acted_share"] = sum(acted) / len(acted)
     sources = [key for key in last if key.startswith("source") and key.endswith("_eval_return")]
     for key in sources:  # erosion of APT-RL's sources shows here (several: the leading one's
         name = key.removesuffix("_eval_return")  # `source_eval_return`, and each source's)
@@ -153,6 +164,25 @@ def summarize(
         if values:
             summary[f"mean_{key}"] = sum(values) / len(values)
     return summary
+
+
+# a finished run's headline numbers, as its W&B summary shows them (`FanOutLogger.log_final`)
+FINAL_METRICS = {
+    "final/eval_return": "eval_return_end",  # the deployed policy's last evaluation
+    "final/eval_auc": "eval_auc",
+    "final/tau_auc": "tau_auc",
+    "final/source_acted_share": "source_acted_share",
+}
+
+
+def final_metrics(summary: dict[str, Any]) -> dict[str, float]:
+    """`FINAL_METRICS` of a run's summary, those it has and that are finite."""
+    values = {name: summary.get(key) for name, key in FINAL_METRICS.items()}
+    return {
+        name: float(v)
+        for name, v in values.items()
+        if isinstance(v, (int, float)) and math.isfinite(v)
+    }
 
 
 def format_summary(summary: dict[str, Any]) -> str:

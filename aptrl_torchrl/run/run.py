@@ -34,7 +34,7 @@ from ..models import actor_network_widths
 from ..tasks import make_env
 from .evaluation import Evaluator, on_device
 from .liveness import running_marker
-from .metrics import LossMeans, MetricsTable, summarize
+from .metrics import LossMeans, MetricsTable, final_metrics, summarize
 from .resume import env_state, set_env_state, truncate_table
 from .settings import RunSettings
 from .streams import stream_seed
@@ -338,7 +338,8 @@ class Run:
         extra: dict[str, Any] | None = None,
     ) -> RunResult:
         """The summary (also `summary.json`) with its `status` (completed, interrupted or
-        failed) and `reason`, and the result; closes the logger."""
+        failed) and `reason`, and the result; logs the headline numbers and `curves.png`
+        (`FanOutLogger.log_final`) and closes the logger."""
         rows = self.rows()
         s = self.settings
         summary = {"algorithm": self.algorithm, "task": s.task, "seed": s.seed}
@@ -348,6 +349,10 @@ class Run:
         summary.update(status=status, reason=reason, run_id=self.folder.name)
         self.write_summary(summary)
         if self.logger is not None:
+            if rows and hasattr(self.logger, "log_final"):
+                curves = self.folder / "curves.png"
+                image = curves if curves.is_file() else None
+                self.logger.log_final(final_metrics(summary), int(rows[-1]["frames"]), image)
             self.logger.close()
         return RunResult(self.folder, rows, summary, status == "interrupted")
 

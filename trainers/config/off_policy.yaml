@@ -49,6 +49,9 @@ logger: wandb           # wandb | tensorboard | csv (CSV logs are always written
 wandb:
   mode: offline         # offline | online | disabled
   project: aptrl-torchrl  # W&B project
+  group: null            # the W&B group; null: one per seeds=[...] launch (a sweep sets its cell)
+  tags: []                # W&B tags beside task:<task> and algorithm:<algorithm> (a sweep adds
+                          # experiment:<name> and seed_role:<role>)
 
 hydra:
   run:

@@ -1,6 +1,6 @@
 """The sweep's command lines: how a job of `aptrl_torchrl.experiments` becomes a call of one of
 the trainers' Hydra scripts. The only place that knows those scripts' keys (`task`, `seed`,
-`seeds`, `collector.total_frames`, `resume`, `hydra.run.dir`, `csv`, `plot`); the library's
+`seeds`, `collector.total_frames`, `wandb.group`, `resume`, `hydra.run.dir`, `csv`, `plot`); the library's
 jobs hold plain data and call `JobCommands`' methods."""
 
 from __future__ import annotations
@@ -19,11 +19,12 @@ def script_arguments(job: Job) -> list[str]:
         else ["seeds=[" + ",".join(map(str, job.seeds)) + "]"]
     )
     frames = [f"collector.total_frames={job.frames}"]
+    group = [f"wandb.group={job.experiment}/{job.task}/{job.algorithm.name}"]  # W&B: one per cell
     return [
         f"trainers/{job.algorithm.script}.py",
         f"task={job.task}",
         *seeds,
-        *merge_overrides(frames, job.overrides, job.algorithm.overrides),
+        *merge_overrides(frames + group, job.overrides, job.algorithm.overrides),
     ]
 
 

@@ -54,8 +54,16 @@ def build_runs(
         OmegaConf.save(OmegaConf.create(config), folder / "config.yaml")
         mode = cfg.wandb.mode if siblings_of is None else "disabled"
         name = f"{algorithm}-{cfg.task}-s{seed}"
-        group = f"{algorithm}-{cfg.task}-{output_folder().name}" if len(seeds) > 1 else None
-        logger = make_logger(folder, name, config, mode, cfg.wandb.project, group, cfg.logger)
+        logger = make_logger(
+            folder,
+            name,
+            config,
+            mode,
+            cfg.wandb.project,
+            wandb_group(cfg, algorithm, len(seeds)),
+            cfg.logger,
+            wandb_tags(cfg, algorithm),
+        )
         env = make_env(cfg.task, seed=stream_seed(seed, "env"))
         torch.manual_seed(stream_seed(seed, "init"))
         loss, actor = build_loss(env)
@@ -73,6 +81,18 @@ def build_runs(
             )
         )
     return runs
+
+
+def wandb_group(cfg: DictConfig, algorithm: str, seeds: int) -> str | None:
+    """`wandb.group`, else one group per launch of several seeds, else none."""
+    if cfg.wandb.get("group"):
+        return str(cfg.wandb.group)
+    return f"{algorithm}-{cfg.task}-{output_folder().name}" if seeds > 1 else None
+
+
+def wandb_tags(cfg: DictConfig, algorithm: str) -> list[str]:
+    """task:<task>, algorithm:<algorithm> and `wandb.tags`."""
+    return [f"task:{cfg.task}", f"algorithm:{algorithm}", *cfg.wandb.get("tags", [])]
 
 
 def train(
