@@ -1,7 +1,7 @@
 """The sweep's command lines: how a job of `aptrl_torchrl.experiments` becomes a call of one of
 the trainers' Hydra scripts. The only place that knows those scripts' keys (`task`, `seed`,
-`seeds`, `collector.total_frames`, `wandb.group`, `resume`, `hydra.run.dir`, `csv`, `plot`); the library's
-jobs hold plain data and call `JobCommands`' methods."""
+`seeds`, `collector.total_frames`, `wandb.group`, `resume`, `hydra.run.dir`, `csv`, `plot`);
+the library's jobs hold plain data and call `JobCommands`' methods."""
 
 from __future__ import annotations
 
