@@ -34,12 +34,12 @@ algorithms:
 grid:  # in the order the sweep runs them: the default it would replace first
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [apt, zeroshot]
+  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
+    algorithms: [apt_critic_scale]
   - tasks: [halfcheetah/damping/T1]
     algorithms: [apt_evidence_rate_check]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [finetune]
-  - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
-    algorithms: [apt_critic_scale]
   - tasks: [halfcheetah/reward/T1]   # damping T1's apt_evidence (commit 9367baa) was stopped;
     algorithms: [apt_evidence]       # at 7f47cca on it runs as apt_evidence_rate_check
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
