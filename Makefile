@@ -5,7 +5,7 @@ PYTHON ?= python3
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: setup run test lint bench clean
+.PHONY: setup run test lint docs bench clean
 
 setup: $(STAMP)
 
@@ -25,8 +25,12 @@ lint: setup
 test: lint
 	$(PY) -m pytest
 
+docs: setup      # the documentation site in site/, strict: a broken link or reference fails
+	$(PY) trainers/docs_pages.py --check
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict -q
+
 bench: setup
 	$(PY) benchmarks/update.py
 
 clean:
-	rm -rf $(VENV) runs outputs wandb .pytest_cache .ruff_cache
+	rm -rf $(VENV) runs outputs wandb site .pytest_cache .ruff_cache

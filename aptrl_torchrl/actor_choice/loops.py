@@ -21,7 +21,7 @@ from typing import Any
 import torch
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase
-from torchrl.data import Composite, Unbounded
+from torchrl.data import Composite, TensorSpec, Unbounded
 from torchrl.trainers import Trainer, TrainerHookBase
 
 from .choices import ActorChoice
@@ -43,7 +43,7 @@ class ChosenActor(TensorDictModuleBase):
         choice: ActorChoice,
         target: torch.nn.Module,
         sources: Sequence[torch.nn.Module],
-        action_spec,
+        action_spec: TensorSpec,
     ) -> None:
         super().__init__()
         if len(sources) != choice.sources:

@@ -51,6 +51,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import torch
 from tensordict import TensorDict, TensorDictBase, TensorDictParams
@@ -252,7 +253,7 @@ class APTLoss(SACLoss):
         log_prob_eps: float = 1e-6,
         return_guard: bool = False,
         update_order: str = "parallel",
-        **sac_kwargs,
+        **sac_kwargs: Any,
     ) -> None:
         sources = _as_list(source_actor_network)
         source_critics = _as_list(source_qvalue_network, len(sources), "source_qvalue_network")

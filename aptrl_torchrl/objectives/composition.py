@@ -74,13 +74,16 @@ def transfer_terms(
         options: the transfer term's options (`functional.TransferOptions`).
         source_update: whether and how the sources are trained (`SourceUpdate`).
         alpha: SAC's temperature of the target actor (broadcast against [..., B]).
-        pi, q_pi: the target actor's draws and min Q(s, a_pi) of the target critic, its
-            weights detached (differentiable in a_pi).
-        mu, q_mu: the sources' draws [S, ...] and min Q(s, a_mu) of the target critic
-            (differentiable in a_mu where J1 trains a source on the shared critic).
+        pi: the target actor's draws.
+        q_pi: min Q(s, a_pi) of the target critic, its weights detached (differentiable in
+            a_pi).
+        mu: the sources' draws [S, ...].
+        q_mu: min Q(s, a_mu) of the target critic (differentiable in a_mu where J1 trains a
+            source on the shared critic).
         q_mu_own: min Q_S(s, a_mu) of each source's own critic, weights detached (None without
             own critics).
-        centre, half_range: the action box.
+        centre: the action box's centre.
+        half_range: the action box's half width.
         value_scale: (1 - gamma), the ``"worth"`` form's reward-per-step scale.
         source_alpha: the temperature of J1(psi), broadcast against the sources' [S, ..., B]
             (`APTLoss`'s ``source_alpha``); None: `alpha`.

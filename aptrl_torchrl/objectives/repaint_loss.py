@@ -20,6 +20,8 @@ configurable.
 
 from __future__ import annotations
 
+from typing import Any
+
 import torch
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import ProbabilisticTensorDictSequential, TensorDictModule
@@ -33,12 +35,14 @@ class REPAINTLoss(ClipPPOLoss):
     """ClipPPOLoss with REPAINT's kickstarting (representation) and instance-transfer terms.
 
     Args:
-        actor_network, critic_network: PPO's actor pi_theta and value network V_nu.
+        actor_network: PPO's actor pi_theta.
+        critic_network: PPO's value network V_nu.
         source_actor_network: the source policy pi_S (same keys as the actor), never trained.
         zeta: advantage threshold of instance transfer.
         kickstart_coef: beta_0, the initial weight of the cross-entropy toward pi_S.
         kickstart_decay: beta_{k+1} = decay * beta_k at every `next_iteration()`.
-        alpha_representation, alpha_instance: alpha_1 and alpha_2 of the update.
+        alpha_representation: alpha_1 of the update (the representation transfer's weight).
+        alpha_instance: alpha_2 of the update (the instance transfer's weight).
         **ppo_kwargs: `ClipPPOLoss` options (``clip_epsilon``, ``entropy_coeff``, ...).
     """
 
@@ -53,7 +57,7 @@ class REPAINTLoss(ClipPPOLoss):
         kickstart_decay: float = 0.9,
         alpha_representation: float = 1.0,
         alpha_instance: float = 1.0,
-        **ppo_kwargs,
+        **ppo_kwargs: Any,
     ) -> None:
         if not 0 <= kickstart_decay <= 1:
             raise ValueError(f"kickstart_decay must be in [0, 1], got {kickstart_decay}.")

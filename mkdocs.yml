@@ -1,0 +1,41 @@
+site_name: aptrl-torchrl
+site_description: TorchRL components for transfer RL between MuJoCo tasks (APT-RL)
+repo_url: https://github.com/aptrl-torchrl/aptrl-torchrl
+docs_dir: docs
+site_dir: site
+strict: true
+theme:
+  name: material
+  features: [navigation.sections, content.code.copy]
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: google
+            show_source: false
+            show_root_heading: true
+            members_order: source
+            merge_init_into_class: true
+markdown_extensions:
+  - tables
+  - admonition
+  - pymdownx.superfences
+  - toc:
+      permalink: true
+validation:
+  nav:
+    omitted_files: warn
+    not_found: warn
+  links:
+    not_found: warn
+    anchors: warn
+    unrecognized_links: warn
+nav:
+  - Getting started: index.md
+  - Reference:
+      - Script options: reference/options.md
+      - API: reference/api.md
+  - Design decisions: design.md

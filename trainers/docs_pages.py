@@ -1,0 +1,172 @@
+"""The documentation's generated pages: `docs/reference/options.md`, every script option with
+its default and its comment, read from the config files of `trainers/config/`.
+
+    python trainers/docs_pages.py            # write the pages
+    python trainers/docs_pages.py --check    # exit 1 if a committed page differs
+
+`tests/test_docs_pages.py` runs the check, so the reference cannot drift from the configs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CONFIG = ROOT / "trainers" / "config"
+OPTIONS_PAGE = ROOT / "docs" / "reference" / "options.md"
+# the scripts' configs, in the order a user meets them; each script file names its own
+SCRIPTS = (
+    ("off_policy", "shared by sac.py, apt.py, finetune.py and zeroshot.py"),
+    ("apt", "trainers/apt.py: APT-RL (after off_policy)"),
+    ("sac", "trainers/sac.py: SAC from scratch (after off_policy)"),
+    ("finetune", "trainers/finetune.py: the source fine-tuned with SAC (after off_policy)"),
+    ("zeroshot", "trainers/zeroshot.py: the unchanged source (after off_policy)"),
+    ("repaint", "trainers/repaint.py: REPAINT (PPO with the source)"),
+    ("sweep", "trainers/sweep.py: an experiment's grid"),
+    ("report", "trainers/report.py: an experiment's report"),
+    ("evaluate", "trainers/evaluate.py: a checkpoint's episodes"),
+    ("similarity", "trainers/similarity.py: task similarity (Algorithm alg:task_sim)"),
+    ("tau", "trainers/tau.py: tau against a finished scratch run"),
+    ("fourroom", "trainers/fourroom.py: the four-room problem and Theorem 2"),
+    ("claims_table", "trainers/claims_table.py: the claims over the three robots"),
+    ("plot_beta", "trainers/plot_beta.py: beta curves"),
+    ("replay_deployment", "trainers/replay_deployment.py: deployment rules replayed"),
+    ("task_gaps", "trainers/task_gaps.py: how far each target moves the robot"),
+)
+KEY = re.compile(r"^(?P<indent> *)(?P<key>[A-Za-z_][\w.]*):(?P<rest>.*)$")
+SKIPPED = ("defaults", "hydra")  # Hydra's own keys
+
+
+@dataclass
+class Option:
+    key: str  # dotted
+    default: str
+    comment: list[str] = field(default_factory=list)
+
+
+def split_comment(text: str) -> tuple[str, str]:
+    """A YAML value and its trailing comment (a '#' after a space, outside quotes)."""
+    quote = None
+    for i, char in enumerate(text):
+        if char in "'\"":
+            quote = None if quote == char else quote or char
+        elif char == "#" and quote is None and (i == 0 or text[i - 1] == " "):
+            return text[:i].strip(), text[i + 1 :].strip()
+    return text.strip(), ""
+
+
+def read_options(path: Path) -> tuple[list[str], list[Option]]:
+    """A config file's opening comment (its description) and its options, nested keys dotted;
+    a comment line below an option, indented past its key, continues the option's comment."""
+    lines = path.read_text().splitlines()
+    header: list[str] = []
+    for line in lines:
+        if not line.startswith("#"):
+            break
+        text = line.lstrip("#").strip()
+        if not text.startswith("@package"):
+            header.append(text)
+    options: list[Option] = []
+    parents: list[tuple[int, str]] = []
+    last: Option | None = None
+    last_indent = 0
+    skipping: int | None = None
+    for line in lines:
+        stripped = line.strip()
+        if stripped.startswith("#"):
+            if last is not None and len(line) - len(line.lstrip()) > last_indent:
+                last.comment.append(stripped.lstrip("#").strip())
+            continue
+        match = KEY.match(line)
+        if not match:
+            last = None if stripped else last
+            continue
+        indent, key = len(match["indent"]), match["key"]
+        if skipping is not None and indent > skipping:
+            continue
+        skipping = None
+        if indent == 0 and key in SKIPPED:
+            skipping, last = 0, None
+            continue
+        parents = [(i, k) for i, k in parents if i < indent]
+        value, comment = split_comment(match["rest"])
+        dotted = ".".join([k for _, k in parents] + [key])
+        if value:  # a leaf
+            last = Option(dotted, value, [comment] if comment else [])
+            last_indent = indent
+            options.append(last)
+        else:  # a section: its comment describes what follows
+            parents.append((indent, key))
+            last = None
+            if comment:
+                options.append(Option(dotted, "", [comment]))
+    return header, options
+
+
+def cell(text: str) -> str:
+    """`text` safe in a Markdown table cell (pipes escaped, <...> shown, not read as HTML)."""
+    return text.replace("|", "\\|").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def options_page() -> str:
+    """The options reference, one table per script config and one per preset."""
+    out = [
+        "# Script options",
+        "",
+        "Generated by `python trainers/docs_pages.py` from the config files of",
+        "`trainers/config/` and their comments; do not edit by hand. Every option is a Hydra",
+        "override (`python trainers/apt.py loss.j2_scale=critic`). A script's config lists",
+        "`off_policy` first, then its own file, then the `preset` group.",
+        "",
+    ]
+    for name, role in SCRIPTS:
+        out += section(CONFIG / f"{name}.yaml", f"`{name}.yaml`: {role}")
+    for path in sorted((CONFIG / "preset").glob("*.yaml")):
+        out += section(path, f"`preset={path.stem}`")
+    return "\n".join(out).rstrip() + "\n"
+
+
+def section(path: Path, title: str) -> list[str]:
+    header, options = read_options(path)
+    lines = [f"## {title}", ""]
+    if header:
+        lines += [" ".join(header), ""]
+    if options:
+        lines += ["| option | default | what it does |", "|---|---|---|"]
+        for option in options:
+            default = option.default.replace("|", "\\|")
+            default = f"`{default}`" if default else "(section)"
+            lines.append(f"| `{option.key}` | {default} | {cell(' '.join(option.comment))} |")
+        lines.append("")
+    return lines
+
+
+PAGES = {OPTIONS_PAGE: options_page}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="fail if a committed page differs")
+    args = parser.parse_args(argv)
+    stale = []
+    for path, make in PAGES.items():
+        text = make()
+        if args.check:
+            if not path.is_file() or path.read_text() != text:
+                stale.append(path.relative_to(ROOT))
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+            print(f"wrote {path.relative_to(ROOT)}")
+    if stale:
+        print(f"stale: {', '.join(map(str, stale))}; run python trainers/docs_pages.py")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
