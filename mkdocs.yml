@@ -27,7 +27,7 @@ markdown_extensions:
       permalink: true
 validation:
   nav:
-    omitted_files: warn
+    omitted_files: info       # the results pages are reached from results/index.md
     not_found: warn
   links:
     not_found: warn
@@ -38,4 +38,5 @@ nav:
   - Reference:
       - Script options: reference/options.md
       - API: reference/api.md
+  - Results: results/index.md
   - Design decisions: design.md

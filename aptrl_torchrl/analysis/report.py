@@ -216,7 +216,7 @@ def describe_apt(folder: Path) -> str:
     (source-acted frames, probes), the actor choice, the source's temperature where it is its
     own, and the source floor. The keys a config names are described; a finished cell is
     reproduced at the commit it records (results/README.md)."""
-    configs = sorted(folder.glob("*/*/*/apt/seed*/config.yaml"))
+    configs = sorted(folder.glob("**/apt/seed*/config.yaml"))  # any depth of task name
     if not configs:
         return "none ran"
     cfg = yaml.safe_load(configs[0].read_text())
@@ -235,8 +235,10 @@ def describe_apt(folder: Path) -> str:
     )
     if "choice" in cfg:
         choice = f"choice `{cfg['choice']['rule']}`"
-    else:  # a config of a commit before the choice component
+    elif "behaviour" in collector or "deploy" in cfg:  # before the choice component
         choice = f"behaviour `{collector.get('behaviour')}`, deployed `{cfg.get('deploy')}`"
+    else:  # before either option existed
+        choice = "the target actor acting and deployed"
     return (
         f"advantage `{loss.get('advantage')}`{guard}, source critic "
         f"`{loss.get('source_critic')}`{temperature}, {warmup}, {choice}"
