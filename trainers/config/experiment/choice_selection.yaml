@@ -31,11 +31,15 @@ algorithms:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
                 loss.j2_scale=critic]
+  apt_evidence_critic_scale:  # the evidence rule with J2 in the critic's units (design 27)
+    script: apt
+    overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=1500,
+                choice.rule=evidence, loss.j2_scale=critic]
 grid:  # in the order the sweep runs them: the default it would replace first
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
     algorithms: [apt, zeroshot]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]
-    algorithms: [apt_critic_scale]
+    algorithms: [apt_critic_scale, apt_evidence_critic_scale]
   - tasks: [halfcheetah/damping/T1]
     algorithms: [apt_evidence_rate_check]
   - tasks: [halfcheetah/reward/T1, halfcheetah/damping/T1]

@@ -31,6 +31,10 @@ algorithms:
     script: apt       # TD3+BC's normalisation; design section 27): the target actor, trained
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500,
                 loss.j2_scale=critic]  # on the source's frames only, collapses without it
+  apt_evidence_critic_scale:  # the evidence rule with J2 in the critic's units (design 27):
+    script: apt                # a target actor that keeps learning can then act and be deployed
+    overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500,
+                choice.rule=evidence, loss.j2_scale=critic]
   apt:
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000, eval.interval=2500]
@@ -44,7 +48,7 @@ algorithms:
     overrides: [eval.interval=2500]
 grid:
   - tasks: [ant/legs/T1]
-    algorithms: [apt_critic_scale]
+    algorithms: [apt_critic_scale, apt_evidence_critic_scale]
   - tasks: [ant/legs/T1]
     algorithms: [apt_evidence_rate_check]
   - tasks: [ant/legs/T1]
