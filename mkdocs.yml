@@ -35,6 +35,11 @@ validation:
     unrecognized_links: warn
 nav:
   - Getting started: index.md
+  - Tutorials:
+      - APT-RL in your own loop: tutorials/own_loop.md
+      - A new robot from YAML: tutorials/new_robot.md
+      - Sweeps, local and Ray: tutorials/sweeps.md
+      - Reading a report: tutorials/reading_a_report.md
   - Reference:
       - Script options: reference/options.md
       - API: reference/api.md

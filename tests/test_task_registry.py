@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 from helpers import untrained_checkpoint
@@ -84,14 +87,9 @@ def test_each_env_gets_its_own_transform():
     assert model_of(a).body_mass[1] == pytest.approx(model_of(b).body_mass[1])
 
 
-FAMILY = """
-walker/mass/source:
-  env_id: Walker2d-v5
-walker/mass/T1:
-  env_id: Walker2d-v5
-  model_params:
-    scale: {body_mass/torso: 2.0}
-"""
+# the family of the tutorial docs/tutorials/new_robot.md, so that its YAML runs here
+TUTORIAL = Path(__file__).resolve().parents[1] / "docs" / "tutorials" / "new_robot.md"
+FAMILY = re.search(r"```yaml\n(.*?)```", TUTORIAL.read_text(), re.S).group(1)
 
 
 def test_a_yaml_family_from_a_user_folder_trains_with_apt(tmp_path):
