@@ -42,6 +42,11 @@ nav:
       - Reading a report: tutorials/reading_a_report.md
   - Reference:
       - Script options: reference/options.md
+      - Scripts, runs and resuming: scripts.md
+      - Tasks and sources: tasks.md
+      - Measures and baselines: measures.md
+      - Architecture: architecture.md
       - API: reference/api.md
   - Results: results/index.md
   - Design decisions: design.md
+  - Research log: research_log.md
