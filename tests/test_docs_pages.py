@@ -2,13 +2,7 @@
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "trainers"))
-
-import docs_pages  # noqa: E402
+import docs_pages  # trainers/ is on the path (conftest.py)
 
 
 def test_the_committed_pages_are_what_the_configs_generate(capsys):

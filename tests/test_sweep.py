@@ -249,3 +249,18 @@ def test_every_shipped_experiment_names_known_tasks_and_existing_checkpoints(nam
             if key in ("source", "checkpoint"):
                 for path in value.strip("[]").split(","):
                     assert (ROOT / path).is_file(), f"{name}: {algorithm} names {path}"
+
+
+def test_a_jobs_row_names_the_commit_its_runs_started_at():
+    """The commit comes from the runs' config.yaml, written when they started, not from the
+    sweep's checkout when the job ends (it may have moved on)."""
+    from sweep import run_commit
+
+    from aptrl_torchrl.experiments.jobs import JobOutcome
+
+    job = Experiment.from_dict(GRID).jobs()[0]
+    files = {f"grid/t/sac/seed{s}/config.yaml": b"seed: 0\ncommit: abc123\n" for s in (0, 1)} | {
+        "grid/t/sac/seed0/metrics.csv": b"frames\n0\n"
+    }
+    assert run_commit(JobOutcome(job, "started", 0, 1.0, "host", files)) == "abc123"
+    assert run_commit(JobOutcome(job, "started", 0, 1.0, "host", {})) is None

@@ -76,7 +76,8 @@ JOB_COLUMNS = (
 
 def record(outcome: JobOutcome, path: Path) -> None:
     """One line per finished job in `jobs.csv`: when, what, how, how long, where, and the
-    commit it ran at (a file from before the commit column gets it, empty for its rows)."""
+    commit it ran at (`run_commit`; a file from before the commit column gets it, empty for its
+    rows)."""
     if path.exists():
         with path.open(newline="") as f:
             rows = list(csv.reader(f))
@@ -102,9 +103,22 @@ def record(outcome: JobOutcome, path: Path) -> None:
                 f"{outcome.wall_s:.1f}",
                 outcome.host,
                 outcome.cpus,
-                source_commit() or "",
+                run_commit(outcome) or source_commit() or "",
             ]
         )
+
+
+def run_commit(outcome: JobOutcome) -> str | None:
+    """The commit the job's runs recorded in their `config.yaml` at their start (the sweep's
+    checkout may have moved on since), None where no run wrote one (a similarity table)."""
+    commits = {
+        line.split(":", 1)[1].strip()
+        for name, data in outcome.files.items()
+        if name.endswith("config.yaml")
+        for line in data.decode().splitlines()
+        if line.startswith("commit:")
+    }
+    return ",".join(sorted(commits)) if commits else None
 
 
 @hydra.main(config_path="config", config_name="sweep", version_base=None)

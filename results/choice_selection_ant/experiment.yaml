@@ -128,17 +128,37 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=2500
-    - collector.behaviour=evidence
-    - deploy=evidence
+    - choice.rule=evidence
+  apt_evidence_rate_check:
+    script: apt
+    overrides:
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=2500
+    - choice.rule=evidence
   apt_evidence_nofloor:
     script: apt
     overrides:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=2500
-    - collector.behaviour=evidence
-    - deploy=evidence
+    - choice.rule=evidence
     - source_floor=false
+  apt_critic_scale:
+    script: apt
+    overrides:
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=2500
+    - loss.j2_scale=critic
+  apt_evidence_critic_scale:
+    script: apt
+    overrides:
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=2500
+    - choice.rule=evidence
+    - loss.j2_scale=critic
 name: choice_selection_ant
 description: The choice component's candidates on Ant legs T1 at 25k frames, seeds
   1100-1104
@@ -156,6 +176,15 @@ overrides:
 - logger=csv
 - progress_bar=false
 grid:
+- tasks:
+  - ant/legs/T1
+  algorithms:
+  - apt_critic_scale
+  - apt_evidence_critic_scale
+- tasks:
+  - ant/legs/T1
+  algorithms:
+  - apt_evidence_rate_check
 - tasks:
   - ant/legs/T1
   algorithms:
