@@ -128,16 +128,21 @@ algorithms:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
-    - collector.behaviour=evidence
-    - deploy=evidence
+    - choice.rule=evidence
+  apt_evidence_rate_check:
+    script: apt
+    overrides:
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+    - choice.rule=evidence
   apt_evidence_nofloor:
     script: apt
     overrides:
     - tau.mode=off
     - collector.init_random_frames=2000
     - eval.interval=1500
-    - collector.behaviour=evidence
-    - deploy=evidence
+    - choice.rule=evidence
     - source_floor=false
 name: choice_selection
 description: The choice component's candidates on HalfCheetah reward T1 and damping
@@ -160,6 +165,20 @@ grid:
   - halfcheetah/reward/T1
   - halfcheetah/damping/T1
   algorithms:
+  - apt
+  - zeroshot
+- tasks:
+  - halfcheetah/damping/T1
+  algorithms:
+  - apt_evidence_rate_check
+- tasks:
+  - halfcheetah/reward/T1
+  - halfcheetah/damping/T1
+  algorithms:
+  - finetune
+- tasks:
+  - halfcheetah/reward/T1
+  algorithms:
   - apt_evidence
 - tasks:
   - halfcheetah/reward/T1
@@ -168,8 +187,5 @@ grid:
   - apt_evidence_nofloor
 - tasks:
   - halfcheetah/reward/T1
-  - halfcheetah/damping/T1
   algorithms:
-  - finetune
-  - apt
-  - zeroshot
+  - apt_evidence_rate_check
