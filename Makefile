@@ -26,7 +26,7 @@ test: lint
 	$(PY) -m pytest
 
 docs: setup      # the documentation site in site/, strict: a broken link or reference fails
-	$(PY) trainers/docs_pages.py --check
+	$(PY) trainers/docs_pages.py check=true
 	$(PY) trainers/docs_pages.py
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict -q
 

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import docs_pages  # trainers/ is on the path (conftest.py)
+from script_support.config_docs import read_options
 
 
-def test_the_committed_pages_are_what_the_configs_generate(capsys):
-    assert docs_pages.main(["--check"]) == 0, capsys.readouterr().out
+def test_the_committed_pages_are_what_the_configs_generate():
+    assert docs_pages.stale_pages() == []
 
 
 def test_an_option_is_read_with_its_default_and_its_whole_comment(tmp_path):
@@ -22,7 +23,7 @@ def test_an_option_is_read_with_its_default_and_its_whole_comment(tmp_path):
         "  name: 'a # b'     # quoted\n"
         "hydra:\n  run:\n    dir: x\n"
     )
-    header, options = docs_pages.read_options(config)
+    header, options = read_options(config)
     assert header == ["What this file is."]
     assert [(o.key, o.default, " ".join(o.comment)) for o in options] == [
         ("loss", "", "the loss"),

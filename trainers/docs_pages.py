@@ -7,8 +7,8 @@
   figures), an index with the claims over the three robots (`results/claims.md`);
 * the README's results table, between its `results-table` markers (`results/claims.md`).
 
-    python trainers/docs_pages.py            # write the pages (and copy the figures)
-    python trainers/docs_pages.py --check    # exit 1 if a committed page differs
+    python trainers/docs_pages.py              # write the pages (and copy the figures)
+    python trainers/docs_pages.py check=true   # exit 1 if a committed page differs
 
 The figures are copied into `docs/results/<experiment>/` (git-ignored) when the pages are
 written; `make docs` does it. `tests/test_docs_pages.py` runs the check, so no page and no
@@ -17,16 +17,17 @@ number in them can drift from the configs and the results.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import re
 import shutil
-import sys
 from collections import defaultdict
-from dataclasses import dataclass, field
 from pathlib import Path
 
+import hydra
 import yaml
+from omegaconf import DictConfig
+from script_support.cli import exit_on_help, script
+from script_support.config_docs import read_options
 
 ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "trainers" / "config"
@@ -53,75 +54,8 @@ SCRIPTS = (
     ("plot_beta", "trainers/plot_beta.py: beta curves"),
     ("replay_deployment", "trainers/replay_deployment.py: deployment rules replayed"),
     ("task_gaps", "trainers/task_gaps.py: how far each target moves the robot"),
+    ("docs_pages", "trainers/docs_pages.py: these generated pages"),
 )
-KEY = re.compile(r"^(?P<indent> *)(?P<key>[A-Za-z_][\w.]*):(?P<rest>.*)$")
-SKIPPED = ("defaults", "hydra")  # Hydra's own keys
-
-
-@dataclass
-class Option:
-    key: str  # dotted
-    default: str
-    comment: list[str] = field(default_factory=list)
-
-
-def split_comment(text: str) -> tuple[str, str]:
-    """A YAML value and its trailing comment (a '#' after a space, outside quotes)."""
-    quote = None
-    for i, char in enumerate(text):
-        if char in "'\"":
-            quote = None if quote == char else quote or char
-        elif char == "#" and quote is None and (i == 0 or text[i - 1] == " "):
-            return text[:i].strip(), text[i + 1 :].strip()
-    return text.strip(), ""
-
-
-def read_options(path: Path) -> tuple[list[str], list[Option]]:
-    """A config file's opening comment (its description) and its options, nested keys dotted;
-    a comment line below an option, indented past its key, continues the option's comment."""
-    lines = path.read_text().splitlines()
-    header: list[str] = []
-    for line in lines:
-        if not line.startswith("#"):
-            break
-        text = line.lstrip("#").strip()
-        if not text.startswith("@package"):
-            header.append(text)
-    options: list[Option] = []
-    parents: list[tuple[int, str]] = []
-    last: Option | None = None
-    last_indent = 0
-    skipping: int | None = None
-    for line in lines:
-        stripped = line.strip()
-        if stripped.startswith("#"):
-            if last is not None and len(line) - len(line.lstrip()) > last_indent:
-                last.comment.append(stripped.lstrip("#").strip())
-            continue
-        match = KEY.match(line)
-        if not match:
-            last = None if stripped else last
-            continue
-        indent, key = len(match["indent"]), match["key"]
-        if skipping is not None and indent > skipping:
-            continue
-        skipping = None
-        if indent == 0 and key in SKIPPED:
-            skipping, last = 0, None
-            continue
-        parents = [(i, k) for i, k in parents if i < indent]
-        value, comment = split_comment(match["rest"])
-        dotted = ".".join([k for _, k in parents] + [key])
-        if value:  # a leaf
-            last = Option(dotted, value, [comment] if comment else [])
-            last_indent = indent
-            options.append(last)
-        else:  # a section: its comment describes what follows
-            parents.append((indent, key))
-            last = None
-            if comment:
-                options.append(Option(dotted, "", [comment]))
-    return header, options
 
 
 def cell(text: str) -> str:
@@ -291,31 +225,40 @@ def copy_figures() -> None:
             shutil.copy2(png, target / png.name)
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="fail if a committed page differs")
-    args = parser.parse_args(argv)
-    stale = []
+def stale_pages() -> list[Path]:
+    """The committed pages that differ from what the configs and results generate, and pages
+    of results folders that are gone."""
     expected = pages()
-    if args.check:
-        stale = [p for p, text in expected.items() if not p.is_file() or p.read_text() != text]
-        known = set(expected)
-        stale += [p for p in RESULTS_PAGES.glob("*.md") if p not in known]  # a removed folder
-    else:
-        for path in RESULTS_PAGES.glob("*.md"):
-            if path not in expected:
-                path.unlink()
-        for path, text in expected.items():
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(text)
-        copy_figures()
-        print(f"wrote {len(expected)} pages and the figures")
+    stale = [p for p, text in expected.items() if not p.is_file() or p.read_text() != text]
+    return stale + [p for p in RESULTS_PAGES.glob("*.md") if p not in expected]
+
+
+def write_pages() -> int:
+    """Write every page (removing those of results folders that are gone) and copy the
+    figures; the number of pages."""
+    expected = pages()
+    for path in RESULTS_PAGES.glob("*.md"):
+        if path not in expected:
+            path.unlink()
+    for path, text in expected.items():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    copy_figures()
+    return len(expected)
+
+
+@hydra.main(config_path="config", config_name="docs_pages", version_base=None)
+@script
+def main(cfg: DictConfig) -> None:
+    if not cfg.check:
+        print(f"wrote {write_pages()} pages and the figures")
+        return
+    stale = stale_pages()
     if stale:
         shown = ", ".join(str(p.relative_to(ROOT)) for p in stale)
-        print(f"stale: {shown}; run python trainers/docs_pages.py")
-        return 1
-    return 0
+        raise SystemExit(f"stale: {shown}; run python trainers/docs_pages.py")
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_on_help("docs_pages", __doc__)
+    main()

@@ -15,6 +15,7 @@ from omegaconf import DictConfig
 from aptrl_torchrl.run.driver import NonFiniteLossError
 from aptrl_torchrl.tasks import list_tasks
 
+from .config_docs import read_options
 from .run_folders import _remove_if_unused, output_folder
 from .typed_settings import ConfigError
 
@@ -42,27 +43,14 @@ CONFIG_DIR = Path(__file__).resolve().parents[1] / "config"
 
 
 def _documented_keys(path: Path) -> list[str]:
-    """`key = default  # comment` lines of a config file, keys dotted by their sections."""
-    lines, sections = [], []
-    for raw in path.read_text().splitlines():
-        text = raw.split("#", 1)
-        body, comment = text[0].rstrip(), text[1].strip() if len(text) > 1 else ""
-        if not body.strip() and comment and lines and raw.startswith("   "):
-            lines[-1] += " " + comment  # a comment continued on the next line
-            continue
-        if not body.strip() or body.lstrip().startswith("-"):
-            continue
-        indent = (len(body) - len(body.lstrip())) // 2
-        key, _, value = body.strip().partition(":")
-        sections = sections[:indent]
-        if not value.strip():  # a section
-            sections.append(key)
-            continue
-        name = ".".join([*sections, key])
-        if name.startswith("hydra"):
-            continue
-        lines.append(f"  {name} = {value.strip()}" + (f"    # {comment}" if comment else ""))
-    return lines
+    """`key = default  # comment` lines of a config file's options (`config_docs`), keys
+    dotted by their sections."""
+    _, options = read_options(path)
+    return [
+        f"  {o.key} = {o.default}" + (f"    # {' '.join(o.comment)}" if o.comment else "")
+        for o in options
+        if o.default
+    ]
 
 
 def exit_on_help(config_name: str, description: str) -> None:
