@@ -144,6 +144,21 @@ algorithms:
     - eval.interval=1500
     - choice.rule=evidence
     - source_floor=false
+  apt_critic_scale:
+    script: apt
+    overrides:
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+    - loss.j2_scale=critic
+  apt_evidence_critic_scale:
+    script: apt
+    overrides:
+    - tau.mode=off
+    - collector.init_random_frames=2000
+    - eval.interval=1500
+    - choice.rule=evidence
+    - loss.j2_scale=critic
 name: choice_selection
 description: The choice component's candidates on HalfCheetah reward T1 and damping
   T1 at 15k frames, seeds 1100-1104
@@ -167,6 +182,12 @@ grid:
   algorithms:
   - apt
   - zeroshot
+- tasks:
+  - halfcheetah/reward/T1
+  - halfcheetah/damping/T1
+  algorithms:
+  - apt_critic_scale
+  - apt_evidence_critic_scale
 - tasks:
   - halfcheetah/damping/T1
   algorithms:

@@ -16,8 +16,9 @@ loss:
   advantage: worth        # worth (each actor's soft value under its own critic; design
                           # section 13) | soft (eq:adv, the paper) | q (eq:adv_old) | authors
   j2: cross_entropy       # cross_entropy (paper: -log pi(a_mu|s)) | bce (authors' code)
-  j2_scale: nats          # nats (beta * J2 as written: paper, authors) | critic (J2 times
-                          # mean|Q| / 2.5, TD3+BC's normalisation; design section 27)
+  j2_scale: critic        # critic (J2 times mean|Q(s, a_pi)| / 2.5, TD3+BC's normalisation:
+                          # the target actor no longer collapses on the source's frames;
+                          # design section 27) | nats (beta * J2 as written: paper, authors)
   beta_reduction: batch   # batch (one beta per step) | sample
   beta_max: 100.0         # upper clip of beta_t = exp(A_S - A_T)
   beta_grad: false        # true: differentiate beta * J2 through beta (authors' code)

@@ -1,6 +1,6 @@
 # The choice component's verdict on HalfCheetah (docs/design.md section 24, its rules written
-# before any of its cells ran): apt.py's default, once the selection on seeds 1100-1104 has
-# fixed it (section 25), on seeds 1000-1004, which no experiment has used, with apt_heldout's
+# before any of its cells ran): apt.py's default as the selection on seeds 1100-1104 fixed
+# it (sections 25 and 27: loss.j2_scale=critic, choice.rule=worth), on seeds 1000-1004, which no experiment has used, with apt_heldout's
 # settings: 15k frames, a 2k warm-up, 50 updates per 50 frames, 5 eval episodes every 1500
 # frames. The baselines (sac, finetune, zeroshot), which no APT-RL default affects, are copied
 # into results/choice_verdict/ from apt_heldout with the same frames and evaluation settings.

@@ -14,17 +14,17 @@ seeds: [200, 201, 202, 203, 204]
 seeds_role: held-out       # they chose nothing
 overrides: [eval.episodes=5, eval.interval=5000, wandb.mode=disabled, logger=csv,
             progress_bar=false]
-# Its apt damping T1 cell ran before `trained` became the floor's critic default (design 19)
-# and before design 20's default (each source its own temperature, the whole warm-up acted by
-# the source). Every apt cell stays alike: preset=design19_default (a cell's own preset
-# replacing it) and source_floor_critic=best.
-script_overrides:
-  apt: [preset=design19_default, source_floor_critic=best]
+# The `apt` cells ran with design 19's default (their jobs.csv commits reproduce them: the
+# presets that pinned it are retired, docs/design.md section 25); `apt_critic_scale` is apt.py's
+# default since design section 27, on damping T2.
 algorithms:                # reduced_scale.yaml's commands with evaluations every 5k frames
   sac:
     script: sac
     overrides: [collector.init_random_frames=2000]
   apt:
+    script: apt
+    overrides: [tau.mode=off, collector.init_random_frames=2000]
+  apt_critic_scale:        # apt.py's default since design section 27 (loss.j2_scale=critic)
     script: apt
     overrides: [tau.mode=off, collector.init_random_frames=2000]
   finetune:
@@ -55,4 +55,4 @@ grid:
   - tasks: [halfcheetah/damping/T1, halfcheetah/damping/T4, halfcheetah/reward/T1]
     algorithms: [apt_authors, apt_paper]
   - tasks: [halfcheetah/damping/T2]
-    algorithms: [sac, finetune, apt, apt_authors, apt_paper, zeroshot]
+    algorithms: [sac, finetune, zeroshot, apt_critic_scale, apt_authors, apt_paper]

@@ -3,8 +3,9 @@
 # the paper's 4x200), seeds 200-204 (no experiment used them on Humanoid; they choose
 # nothing). The slice's warm-up (2k frames), then 50 updates per 50 frames; 5 deterministic
 # eval episodes every 5k frames; the unchanged source (`zeroshot`) beside them. The cells
-# that no APT-RL default affects come first; `apt` (apt.py's default) is added once the choice
-# issue has fixed that default. Resumable: a stopped sweep continues where it stopped.
+# that no APT-RL default affects come first; `apt` is apt.py's default since docs/design.md
+# section 27 (loss.j2_scale=critic, choice.rule=worth). Resumable: a stopped sweep continues
+# where it stopped.
 defaults:
   - /algorithms@algorithms: reduced_scale   # trainers/config/algorithms/
   - _self_
@@ -34,9 +35,16 @@ algorithms:                # reduced_scale.yaml's commands with evaluations ever
   apt_paper:
     script: apt
     overrides: [preset=paper, tau.mode=off, collector.init_random_frames=2000]
+  apt:                     # apt.py's default (design section 27)
+    script: apt
+    overrides: [tau.mode=off, collector.init_random_frames=2000]
 grid:
   - tasks: [humanoid/body/T1, humanoid/body/T4]
     algorithms: [zeroshot, sac, finetune]
+  - tasks: [humanoid/body/T1]
+    algorithms: [apt_authors]
+  - tasks: [humanoid/body/T1, humanoid/body/T4]
+    algorithms: [apt]
   - tasks: [humanoid/body/T1, humanoid/body/T4]
     algorithms: [apt_authors, apt_paper]
 similarity:                 # Algorithm alg:task_sim for claim 4 on Humanoid (as HalfCheetah's)
