@@ -29,6 +29,8 @@ from omegaconf import DictConfig
 from script_support.cli import exit_on_help, script
 from script_support.config_docs import read_options
 
+from aptrl_torchrl.experiments.seed_registry import SeedRegistry
+
 ROOT = Path(__file__).resolve().parent.parent
 CONFIG = ROOT / "trainers" / "config"
 OPTIONS_PAGE = ROOT / "docs" / "reference" / "options.md"
@@ -103,15 +105,14 @@ def experiments() -> list[Path]:
 
 
 def seed_roles() -> dict[str, str]:
-    """experiment -> its seeds and role, from `trainers/config/seed_registry.yaml`."""
-    registry = yaml.safe_load((CONFIG / "seed_registry.yaml").read_text())
+    """experiment -> its seeds and role, from the seed registry (`SeedRegistry`)."""
     roles = {}
-    for entry in registry["sets"]:
-        seeds = ", ".join(map(str, entry["seeds"]))
-        for name in entry.get("experiments") or ():
-            roles[name] = f"{entry['role']} (seeds {seeds})"
-        for name in entry.get("verdicts_before") or ():
-            roles[name] = f"verdict, made before the set chose (seeds {seeds}; {entry['note']})"
+    for entry in SeedRegistry.load(CONFIG / "seed_registry.yaml").sets:
+        seeds = ", ".join(map(str, entry.seeds))
+        for name in entry.experiments:
+            roles[name] = f"{entry.role} (seeds {seeds})"
+        for name in entry.verdicts_before:
+            roles[name] = f"verdict, made before the set chose (seeds {seeds}; {entry.note})"
     return roles
 
 
