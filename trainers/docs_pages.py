@@ -154,8 +154,9 @@ def experiment_page(folder: Path, roles: dict[str, str]) -> str:
     body = report[1:] if report and report[0].startswith("# ") else report
     body = [re.sub(r"\]\(([^)/]+\.png)\)", rf"]({name}/\1)", line) for line in body]
     lines = [f"# {name}", ""]
-    if description(folder):
-        lines += [description(folder), ""]
+    text = description(folder)
+    if text:
+        lines += [text, ""]
     lines += [f"Seed role: {roles.get(name, 'not in the seed registry')}.", ""]
     cells = cells_table(folder)
     if cells:
